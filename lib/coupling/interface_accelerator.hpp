@@ -32,6 +32,14 @@ struct SubiterationOptions {
   double omega0 = 0.5;
   int reuse_steps = 0;              ///< IQN-ILS: keep the columns of this many previous steps
   double filter_tolerance = 1e-10;  ///< IQN-ILS QR filter: drop columns with |R_ii| < tol * |R|_F
+  /// At max_subiterations: take the step with its last iterate if |r|/|d - d_n| <= accept_residual
+  /// (counted, and recorded by the coupling_residual probe), else stop the run. 0: always stop.
+  double accept_residual = 0;
+  /// The interface particles' velocity for a trial x~: the step's mean (x~ - x_n) / dt, with which
+  /// they move from x_n to x~ as the fluid's own particles move (x_{n+1} = x_n + dt u_{n+1}); or the
+  /// Newmark end-of-step velocity, which differs from it by (v_{n+1} - v_n) / 2 (trapezoidal rule),
+  /// a difference that alternates in sign from step to step.
+  enum class TrialVelocity { mean, newmark } trial_velocity = TrialVelocity::mean;
 };
 
 class InterfaceAccelerator {

@@ -21,6 +21,10 @@ void read_subiteration(Section& c, const coupling::CouplingOptions& o, coupling:
   out.omega0 = c.quantity("relaxation_omega0", "1", 0.5, Range::open(0.0, 1.0 + 1e-12));
   out.reuse_steps = static_cast<int>(c.integer("iqn_ils_reuse_steps", 0, Range::closed(0, 100)));
   out.filter_tolerance = c.quantity("iqn_ils_filter_tolerance", "1", 1e-10, Range::open(0.0, 1.0));
+  out.accept_residual = c.quantity("accept_residual", "1", 0.0, Range{0.0, 1.0, true, false});
+  out.trial_velocity = c.text("trial_velocity", std::string("mean"), {"mean", "newmark"}) == "mean"
+                           ? coupling::SubiterationOptions::TrialVelocity::mean
+                           : coupling::SubiterationOptions::TrialVelocity::newmark;
 }
 
 }  // namespace

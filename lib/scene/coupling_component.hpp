@@ -22,6 +22,7 @@ struct CouplingComponent {
   coupling::SubiterationOptions subiteration;  // scheme and its settings (staggered: none)
   int subiterations = 1;                       // of the last step (staggered: 1)
   double subiteration_residual = 0;            // |r| / |d - d_n| at the last step's end (staggered: 0)
+  long unconverged_steps = 0;                  // steps taken at max_subiterations under accept_residual
 };
 
 /// Reads [coupling.<name>] and attaches the interface particles to the fluid (before its first step).

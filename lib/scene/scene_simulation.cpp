@@ -27,7 +27,10 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
          << ", omega0 = " << o.omega0;
       break;
   }
-  os << ", |r|/|d - d_n| <= " << o.tolerance << ", at most " << o.max_subiterations << " sub-iterations)";
+  os << ", |r|/|d - d_n| <= " << o.tolerance << ", at most " << o.max_subiterations << " sub-iterations";
+  if (o.accept_residual > 0) os << ", then accepted if |r|/|d - d_n| <= " << o.accept_residual;
+  os << ", trial velocity "
+     << (o.trial_velocity == coupling::SubiterationOptions::TrialVelocity::mean ? "(x~ - x_n)/dt" : "Newmark") << ")";
   return os.str();
 }
 }  // namespace
@@ -98,7 +101,7 @@ void SceneSimulation<dim>::advance_subiterated(double dt) {
   const auto& o = c.subiteration;
   auto& fluid_n = fluid_state_n_;  // kept between steps: their buffers are reused
   auto& structure_n = structure_state_n_;
-  Eigen::VectorXd trial;
+  Eigen::VectorXd trial, trial_velocity;
   {
     auto scope = timer_.scope(stage_subiteration_);
     fluid_->save_state(fluid_n);
@@ -116,10 +119,14 @@ void SceneSimulation<dim>::advance_subiterated(double dt) {
       s.restore_state(structure_n);
     }
     try {
-      // 1. The interface particles take the trial state at n+1 (its Newmark-consistent velocity).
+      // 1. The interface particles take the trial state at n+1, with the velocity that carries them
+      //    there over the step (default) or the Newmark end-of-step velocity.
       {
         auto scope = timer_.scope(stage_interface_motion_);
-        c.interface->move_particles_to(s, trial, s.newmark_velocity(trial, dt), *fluid_);
+        trial_velocity = o.trial_velocity == coupling::SubiterationOptions::TrialVelocity::mean
+                             ? Eigen::VectorXd((trial - structure_n.u) / dt)
+                             : s.newmark_velocity(trial, dt);
+        c.interface->move_particles_to(s, trial, trial_velocity, *fluid_);
       }
       // 2. The fluid steps. 3. Its loads (traction directions of the structure at n, as in CSS).
       ppe_iterations_ += fluid_->step(dt).ppe_iterations;
@@ -153,11 +160,19 @@ void SceneSimulation<dim>::advance_subiterated(double dt) {
       c.subiteration_residual = residual;
       return;
     }
+    if (k == o.max_subiterations && residual <= o.accept_residual) {
+      c.subiterations = k;
+      c.subiteration_residual = residual;
+      ++c.unconverged_steps;
+      return;
+    }
     if (k == o.max_subiterations) {
       std::ostringstream os;
       os << "coupling '" << c.name << "' (" << coupling::to_string(o.scheme) << "): step " << fluid_n.step + 1
          << " (t = " << fluid_n.time << " s -> " << fluid_n.time + dt << " s) did not converge in " << k
-         << " sub-iterations to |r|/|d - d_n| <= " << o.tolerance << "; |r|/|d - d_n| per sub-iteration:";
+         << " sub-iterations to |r|/|d - d_n| <= " << o.tolerance;
+      if (o.accept_residual > 0) os << " (nor to the accept_residual " << o.accept_residual << ")";
+      os << "; |r|/|d - d_n| per sub-iteration:";
       for (double h : history) os << " " << h;
       throw NumericalError(os.str());
     }

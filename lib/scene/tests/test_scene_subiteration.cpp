@@ -50,8 +50,50 @@ TEST(sceneSubiteration, NonConvergedStepStopsTheRunWithItsHistory) {
   EXPECT_NE(r.failure.find("per sub-iteration: "), std::string::npos) << r.failure;
 }
 
+TEST(sceneSubiteration, AcceptResidualTakesANonConvergedStepAndCountsIt) {
+  const std::vector<std::string> capped = {"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12",
+                                           "probes.unconverged.kind=\"coupling_unconverged_steps\"",
+                                           "probes.unconverged.coupling=\"gate\""};
+  auto with = [&](const std::string& accept) {
+    auto sets = capped;
+    sets.push_back("coupling.gate.accept_residual=" + accept);
+    return sets;
+  };
+  // A generous bound: every step ends after its 2 sub-iterations, is taken and counted.
+  const auto r = run(with("0.9"), "accept");
+  ASSERT_FALSE(r.failed) << r.failure;
+  const auto& n = r.probes.at("unconverged").y;
+  const auto& res = r.probes.at("residual").y;
+  ASSERT_EQ(n.size(), 5u);
+  for (std::size_t k = 1; k < n.size(); ++k) {
+    EXPECT_EQ(n[k], static_cast<double>(k)) << "sample " << k;  // one probe sample per step
+    EXPECT_GT(res[k], 1e-12) << "sample " << k;                  // not converged ...
+    EXPECT_LE(res[k], 0.9) << "sample " << k;                    // ... but within the bound
+  }
+  // A bound below the first step's residual after 2 sub-iterations: the run stops as before.
+  const auto stopped = run(with(std::to_string(0.5 * res[1])), "accept_stop");
+  ASSERT_TRUE(stopped.failed);
+  EXPECT_NE(stopped.failure.find("nor to the accept_residual"), std::string::npos) << stopped.failure;
+}
+
+TEST(sceneSubiteration, TrialVelocityModesReachTheirOwnFixedPoints) {
+  // The trial velocity is part of the fixed-point map: both choices converge, to different steps.
+  const auto m = run({"coupling.gate.subiteration_tolerance=1e-8"}, "mean");
+  const auto n = run({"coupling.gate.subiteration_tolerance=1e-8", "coupling.gate.trial_velocity=\"newmark\""}, "newmark");
+  ASSERT_FALSE(m.failed) << m.failure;
+  ASSERT_FALSE(n.failed) << n.failure;
+  const double xm = m.probes.at("free_end_x").y.back(), xn = n.probes.at("free_end_x").y.back();
+  EXPECT_GT(xm, 0.0);
+  EXPECT_GT(xn, 0.0);
+  // why 1e-4: the two fixed points are each resolved to 1e-6 (test above); the mean velocity is
+  // (v_n + v_n+1)/2, so the wall speed seen by the PPE, and with it the load, differ at O(1)
+  EXPECT_GT(std::abs(xm - xn), 1e-4 * std::abs(xm));
+}
+
 TEST(sceneSubiteration, PreconditionsAreInputErrors) {
   EXPECT_THROW(run({"coupling.gate.structure_step_every=2"}, "window"), InputError);
   EXPECT_THROW(run({"coupling.gate.scheme=\"newton\""}, "scheme"), InputError);
   EXPECT_THROW(run({"coupling.gate.relaxation_omega0=1.5"}, "omega"), InputError);
+  EXPECT_THROW(run({"coupling.gate.accept_residual=1"}, "accept"), InputError);
+  EXPECT_THROW(run({"coupling.gate.trial_velocity=\"end\""}, "velocity"), InputError);
 }
