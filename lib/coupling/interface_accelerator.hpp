@@ -35,6 +35,10 @@ struct SubiterationOptions {
   /// At max_subiterations: take the step with its last iterate if |r|/|d - d_n| <= accept_residual
   /// (counted, and recorded by the coupling_residual probe), else stop the run. 0: always stop.
   double accept_residual = 0;
+  /// A step that fails (sub-iterations stalled beyond accept_residual, or a numerical failure of the
+  /// fluid or the structure within it) is taken again from its start as two steps of dt/2, at most
+  /// this many halvings deep (counted); then the run stops. 0: it stops at once.
+  int step_halvings = 0;
   /// The interface particles' velocity for a trial x~: the step's mean (x~ - x_n) / dt, with which
   /// they move from x_n to x~ as the fluid's own particles move (x_{n+1} = x_n + dt u_{n+1}); or the
   /// Newmark end-of-step velocity, which differs from it by (v_{n+1} - v_n) / 2 (trapezoidal rule),

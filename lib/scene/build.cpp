@@ -45,9 +45,10 @@ std::vector<Probe> read_probes(std::optional<Section> probes, std::vector<Struct
     const std::string kind = p.text("kind", {}, {"structure_displacement", "water_level", "pressure",
                                                  "fluid_kinetic_energy", "fluid_max_speed", "surface_particles_below",
                                                  "interface_force", "interface_force_ratio", "coupling_iterations",
-                                                 "coupling_residual", "coupling_unconverged_steps"});
+                                                 "coupling_residual", "coupling_unconverged_steps",
+                                                 "coupling_halved_steps"});
     if (kind == "interface_force" || kind == "interface_force_ratio" || kind == "coupling_iterations" ||
-        kind == "coupling_residual" || kind == "coupling_unconverged_steps") {
+        kind == "coupling_residual" || kind == "coupling_unconverged_steps" || kind == "coupling_halved_steps") {
       // The total nodal force of an interface (force audit), or its magnitude over a reference load (FIE).
       const std::string cname = p.text("coupling");
       const CouplingComponent<dim>* c = nullptr;
@@ -60,6 +61,8 @@ std::vector<Probe> read_probes(std::optional<Section> probes, std::vector<Struct
         out.push_back({name, "1", [c] { return c->subiteration_residual; }});
       } else if (kind == "coupling_unconverged_steps") {  // steps so far taken under accept_residual
         out.push_back({name, "1", [c] { return static_cast<double>(c->unconverged_steps); }});
+      } else if (kind == "coupling_halved_steps") {  // failed steps so far taken again as halves
+        out.push_back({name, "1", [c] { return static_cast<double>(c->halved_steps); }});
       } else if (kind == "interface_force") {
         const int comp = component_index(p, dim);
         out.push_back({name, dim == 2 ? "N/m" : "N", [c, comp] { return c->audit.nodal_total[comp]; }});

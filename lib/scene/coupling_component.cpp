@@ -22,6 +22,7 @@ void read_subiteration(Section& c, const coupling::CouplingOptions& o, coupling:
   out.reuse_steps = static_cast<int>(c.integer("iqn_ils_reuse_steps", 0, Range::closed(0, 100)));
   out.filter_tolerance = c.quantity("iqn_ils_filter_tolerance", "1", 1e-10, Range::open(0.0, 1.0));
   out.accept_residual = c.quantity("accept_residual", "1", 0.0, Range{0.0, 1.0, true, false});
+  out.step_halvings = static_cast<int>(c.integer("step_halvings", 0, Range::closed(0, 6)));
   out.trial_velocity = c.text("trial_velocity", std::string("mean"), {"mean", "newmark"}) == "mean"
                            ? coupling::SubiterationOptions::TrialVelocity::mean
                            : coupling::SubiterationOptions::TrialVelocity::newmark;

@@ -23,6 +23,7 @@ struct CouplingComponent {
   int subiterations = 1;                       // of the last step (staggered: 1)
   double subiteration_residual = 0;            // |r| / |d - d_n| at the last step's end (staggered: 0)
   long unconverged_steps = 0;                  // steps taken at max_subiterations under accept_residual
+  long halved_steps = 0;                       // failed steps taken again as two halves (step_halvings)
 };
 
 /// Reads [coupling.<name>] and attaches the interface particles to the fluid (before its first step).

@@ -29,6 +29,7 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
   }
   os << ", |r|/|d - d_n| <= " << o.tolerance << ", at most " << o.max_subiterations << " sub-iterations";
   if (o.accept_residual > 0) os << ", then accepted if |r|/|d - d_n| <= " << o.accept_residual;
+  if (o.step_halvings > 0) os << ", a failed step retried as halves up to " << o.step_halvings << " times";
   os << ", trial velocity "
      << (o.trial_velocity == coupling::SubiterationOptions::TrialVelocity::mean ? "(x~ - x_n)/dt" : "Newmark") << ")";
   return os.str();
@@ -65,7 +66,7 @@ SceneSimulation<dim>::SceneSimulation(TimeControl time, std::unique_ptr<mps::Flu
 
 template <int dim>
 void SceneSimulation<dim>::advance(double dt) {
-  if (accelerator_) return advance_subiterated(dt);
+  if (accelerator_) return advance_subiterated(dt, couplings_.front().subiteration.step_halvings);
   // 1. The interface particles take the structures' state at step n (position and velocity).
   if (!couplings_.empty()) {
     auto scope = timer_.scope(stage_interface_motion_);
@@ -95,7 +96,34 @@ void SceneSimulation<dim>::advance(double dt) {
 }
 
 template <int dim>
-void SceneSimulation<dim>::advance_subiterated(double dt) {
+void SceneSimulation<dim>::advance_subiterated(double dt, int halvings) {
+  auto& c = couplings_.front();
+  try {
+    subiterated_step(dt);
+  } catch (const NumericalError& e) {
+    if (halvings == 0) throw;
+    // Back to the step's start (saved by subiterated_step), and the step as two halves.
+    {
+      auto scope = timer_.scope(stage_subiteration_);
+      fluid_->restore_state(fluid_state_n_);
+      structures_[c.structure].model->restore_state(structure_state_n_);
+    }
+    ++c.halved_steps;
+    const bool top = halvings == c.subiteration.step_halvings;
+    try {
+      advance_subiterated(0.5 * dt, halvings - 1);
+      advance_subiterated(0.5 * dt, halvings - 1);
+    } catch (const NumericalError& inner) {
+      if (!top) throw;
+      throw NumericalError(std::string(inner.what()) + " [in a step halved from dt = " + std::to_string(dt) +
+                           " s, up to " + std::to_string(c.subiteration.step_halvings) + " times; at dt it had failed: " +
+                           e.what() + "]");
+    }
+  }
+}
+
+template <int dim>
+void SceneSimulation<dim>::subiterated_step(double dt) {
   auto& c = couplings_.front();
   auto& s = *structures_[c.structure].model;
   const auto& o = c.subiteration;

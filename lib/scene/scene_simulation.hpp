@@ -44,7 +44,9 @@ private:
   void advance(double dt);
   /// One strongly coupled step: Dirichlet-Neumann block Gauss-Seidel on the structure's
   /// displacement at n+1, accelerated (lib/coupling/interface_accelerator.hpp).
-  void advance_subiterated(double dt);
+  /// A step that fails is taken again as two halves, `halvings` levels deep (step_halvings).
+  void advance_subiterated(double dt, int halvings);
+  void subiterated_step(double dt);
   /// The case's invariants ([checks]); the first violated one stops the run (NumericalError).
   void check_invariants(long step, double t);
   double next_dt(double t) const;

@@ -76,6 +76,29 @@ TEST(sceneSubiteration, AcceptResidualTakesANonConvergedStepAndCountsIt) {
   EXPECT_NE(stopped.failure.find("nor to the accept_residual"), std::string::npos) << stopped.failure;
 }
 
+TEST(sceneSubiteration, AFailedStepIsRetriedAsHalvesBeforeTheRunStops) {
+  // Steps that cannot converge (2 sub-iterations to 1e-12): with step_halvings = 2 the first step
+  // is tried at dt, dt/2 and dt/4 before the run stops, and the diagnostic says so.
+  const auto r = run({"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12",
+                      "coupling.gate.step_halvings=2"},
+                     "halvings");
+  ASSERT_TRUE(r.failed);
+  EXPECT_NE(r.failure.find("step 1 (t = 0 s -> 0.000125 s) did not converge"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("in a step halved from dt = 0.000500 s, up to 2 times; at dt it had failed: coupling 'gate' "
+                           "(aitken): step 1 (t = 0 s -> 0.0005 s)"),
+            std::string::npos)
+      << r.failure;
+  // Steps that do not fail are not touched: identical probes with and without the option.
+  const auto plain = run({"coupling.gate.subiteration_tolerance=1e-8"}, "plain");
+  const auto armed = run({"coupling.gate.subiteration_tolerance=1e-8", "coupling.gate.step_halvings=2",
+                          "probes.halved.kind=\"coupling_halved_steps\"", "probes.halved.coupling=\"gate\""},
+                         "armed");
+  ASSERT_FALSE(plain.failed) << plain.failure;
+  ASSERT_FALSE(armed.failed) << armed.failure;
+  EXPECT_EQ(plain.probes.at("free_end_x").y, armed.probes.at("free_end_x").y);
+  EXPECT_EQ(armed.probes.at("halved").y.back(), 0.0);
+}
+
 TEST(sceneSubiteration, TrialVelocityModesReachTheirOwnFixedPoints) {
   // The trial velocity is part of the fixed-point map: both choices converge, to different steps.
   const auto m = run({"coupling.gate.subiteration_tolerance=1e-8"}, "mean");
@@ -96,4 +119,5 @@ TEST(sceneSubiteration, PreconditionsAreInputErrors) {
   EXPECT_THROW(run({"coupling.gate.relaxation_omega0=1.5"}, "omega"), InputError);
   EXPECT_THROW(run({"coupling.gate.accept_residual=1"}, "accept"), InputError);
   EXPECT_THROW(run({"coupling.gate.trial_velocity=\"end\""}, "velocity"), InputError);
+  EXPECT_THROW(run({"coupling.gate.step_halvings=7"}, "halvings"), InputError);
 }
