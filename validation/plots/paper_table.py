@@ -94,6 +94,27 @@ def probe_history(variant_dir, probe):
     return t, y
 
 
+def read_reference(spec):
+    """'label:style:path' -> (label, style, t, y); style is 'points' or 'line'."""
+    parts = spec.split(":", 2)
+    if len(parts) != 3 or parts[1] not in ("points", "line"):
+        sys.exit(f"paper_table.py: --reference '{spec}': expected 'label:points|line:file.csv'")
+    label, style, path = parts
+    if not os.path.exists(path):
+        sys.exit(f"paper_table.py: --reference '{spec}': {path} does not exist")
+    t, y = [], []
+    with open(path, newline="") as f:
+        for k, r in enumerate(csv.reader(f)):
+            if not r or r[0].lstrip().startswith("#"):
+                continue
+            try:
+                t.append(float(r[0]))
+                y.append(float(r[1]))
+            except (ValueError, IndexError):
+                sys.exit(f"paper_table.py: {path}, line {k + 1}: expected two numbers 't, value'")
+    return label, style, t, y
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sweep", action="append", required=True, help="a sweep output directory (repeatable)")
@@ -105,6 +126,9 @@ def main():
     ap.add_argument("--col", action="append", required=True, help="label:key=value[;key=value]")
     ap.add_argument("--probe", help="probe whose histories are drawn")
     ap.add_argument("--hline", type=float, help="a reference value drawn in the histories (e.g. d0)")
+    ap.add_argument("--reference", action="append", default=[],
+                    help="label:style:file.csv (t, value per line; style points or line) drawn in every "
+                         "histories panel, e.g. an experiment and published solutions (Fig. 15)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
 
@@ -133,7 +157,8 @@ def main():
             line = f"| {rl} | {cl} |"
             ours = {}
             for q, metric in quantities:
-                p = table[q][i][j]
+                # a one-row table (Table 3) is a flat list in the paper file
+                p = (table[q][i] if isinstance(table[q][0], list) else table[q])[j]
                 x = float(v[metric]) if v and v.get(metric, "") not in ("", "nan") else None
                 ours[q] = x
                 line += f" {fmt(x)} | {fmt(p)} |"
@@ -148,6 +173,7 @@ def main():
         f.write(text)
     print(text)
 
+    references = [read_reference(r) for r in a.reference]
     if a.probe:
         fig, axes = plt.subplots(1, len(rows), figsize=(4.6 * len(rows), 3.8), dpi=130, squeeze=False, sharey=True)
         for ax, (rl, _, _) in zip(axes[0], rows):
@@ -159,6 +185,12 @@ def main():
                     ax.plot(h[0], h[1], linewidth=1.0, label=cl)
             if a.hline is not None:
                 ax.axhline(a.hline, color="k", linestyle="--", linewidth=1.0, label="reference")
+            dashes = iter([(5, 2), (2, 2), (6, 2, 1, 2), (1, 1)] * 4)
+            for label, style, t, y in references:
+                if style == "points":
+                    ax.plot(t, y, "o", color="k", markerfacecolor="none", label=label)
+                else:
+                    ax.plot(t, y, color="0.4", dashes=next(dashes), linewidth=1.0, label=label)
             ax.set_title(rl, fontsize=9)
             ax.set_xlabel("t [s]")
             ax.grid(True, alpha=0.3)
