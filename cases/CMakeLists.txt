@@ -22,6 +22,17 @@ foreach(case ${MPSFEM_ACCEPTANCE_CASES} ${MPSFEM_PENDING_CASES})
   endforeach()
 endforeach()
 
+# Stability of the hard cases (issue #5's stability invariants): their ci tier must run to its end
+# (every [checks] invariant holding, the PPE and Newton converging, no NaN, no particle leaving the
+# domain or entering a wall) even while their accuracy gates still fail (pending): `mpsfem run`
+# exits non-zero on any of these. In CI, beside the acceptance runs.
+foreach(case dam_break antoci_gate)
+  add_test(NAME stability.${case}
+           COMMAND mpsfem run ${CMAKE_CURRENT_SOURCE_DIR}/${case} --tier ci --out ${PROJECT_BINARY_DIR}/stability/${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(stability.${case} PROPERTIES LABELS acceptance)
+endforeach()
+
 # Bad input: exit code 2, a message naming file, key and problem, and no output directory.
 function(mpsfem_input_error_test name regex)
   set(out ${PROJECT_BINARY_DIR}/input_errors/${name})
