@@ -102,12 +102,7 @@ void SceneSimulation<dim>::advance_subiterated(double dt, int halvings) {
     subiterated_step(dt);
   } catch (const NumericalError& e) {
     if (halvings == 0) throw;
-    // Back to the step's start (saved by subiterated_step), and the step as two halves.
-    {
-      auto scope = timer_.scope(stage_subiteration_);
-      fluid_->restore_state(fluid_state_n_);
-      structures_[c.structure].model->restore_state(structure_state_n_);
-    }
+    restore_step_start();  // saved by subiterated_step; then the step as two halves
     ++c.halved_steps;
     const bool top = halvings == c.subiteration.step_halvings;
     try {
@@ -120,6 +115,13 @@ void SceneSimulation<dim>::advance_subiterated(double dt, int halvings) {
                            e.what() + "]");
     }
   }
+}
+
+template <int dim>
+void SceneSimulation<dim>::restore_step_start() {
+  auto scope = timer_.scope(stage_subiteration_);
+  fluid_->restore_state(fluid_state_n_);
+  structures_[couplings_.front().structure].model->restore_state(structure_state_n_);
 }
 
 template <int dim>
@@ -141,11 +143,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
   }
   std::vector<double> history;  // |r| / |d - d_n| per sub-iteration
   for (int k = 1;; ++k) {
-    if (k > 1) {
-      auto scope = timer_.scope(stage_subiteration_);
-      fluid_->restore_state(fluid_n);
-      s.restore_state(structure_n);
-    }
+    if (k > 1) restore_step_start();
     try {
       // 1. The interface particles take the trial state at n+1, with the velocity that carries them
       //    there over the step (default) or the Newmark end-of-step velocity.

@@ -47,6 +47,8 @@ private:
   /// A step that fails is taken again as two halves, `halvings` levels deep (step_halvings).
   void advance_subiterated(double dt, int halvings);
   void subiterated_step(double dt);
+  /// The fluid and the coupled structure back to the state subiterated_step saved at the step's start.
+  void restore_step_start();
   /// The case's invariants ([checks]); the first violated one stops the run (NumericalError).
   void check_invariants(long step, double t);
   double next_dt(double t) const;
