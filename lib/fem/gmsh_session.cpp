@@ -1,6 +1,7 @@
 #include "fem/gmsh_session.hpp"
 
 #include <gmsh.h>
+#include <omp.h>
 
 namespace mpsfem::fem {
 
@@ -10,7 +11,11 @@ std::recursive_mutex& GmshSession::mutex() {
   return *m;
 }
 
+OmpThreadKeeper::OmpThreadKeeper() : threads_(omp_get_max_threads()) {}
+OmpThreadKeeper::~OmpThreadKeeper() { omp_set_num_threads(threads_); }
+
 GmshSession::GmshSession() {
+  const OmpThreadKeeper keep;
   // No command-line arguments and no user config files: a run must not depend on ~/.gmshrc.
   gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", 0);
@@ -18,6 +23,7 @@ GmshSession::GmshSession() {
 
 GmshSession::~GmshSession() {
   std::lock_guard lock(mutex());
+  const OmpThreadKeeper keep;
   gmsh::finalize();
 }
 

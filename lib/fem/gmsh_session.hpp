@@ -9,6 +9,20 @@
 
 namespace mpsfem::fem {
 
+/// Keeps the OpenMP thread count across calls into gmsh. gmsh's General.NumThreads defaults to 1
+/// and gmsh::initialize (and meshing) apply it with omp_set_num_threads, which silently made every
+/// run with a structure single-threaded; the keeper restores the count the caller had.
+class OmpThreadKeeper {
+public:
+  OmpThreadKeeper();
+  ~OmpThreadKeeper();
+  OmpThreadKeeper(const OmpThreadKeeper&) = delete;
+  OmpThreadKeeper& operator=(const OmpThreadKeeper&) = delete;
+
+private:
+  int threads_;
+};
+
 class GmshSession {
 public:
   using Handle = std::shared_ptr<GmshSession>;

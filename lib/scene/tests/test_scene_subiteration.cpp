@@ -3,6 +3,7 @@
 // the same fixed point, a step that cannot converge stops the run naming step, time and residual
 // history, and the scheme's preconditions are input errors. Run from the repository root.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 #include "scene/simulation.hpp"
@@ -120,4 +121,21 @@ TEST(sceneSubiteration, PreconditionsAreInputErrors) {
   EXPECT_THROW(run({"coupling.gate.accept_residual=1"}, "accept"), InputError);
   EXPECT_THROW(run({"coupling.gate.trial_velocity=\"end\""}, "velocity"), InputError);
   EXPECT_THROW(run({"coupling.gate.step_halvings=7"}, "halvings"), InputError);
+}
+
+// gmsh::initialize applies gmsh's General.NumThreads (1) with omp_set_num_threads, and meshing
+// does again: before the fix every run with a structure ran its fluid on one thread whatever
+// OMP_NUM_THREADS said (issue #16). Building and destroying a scene must leave the count as it was.
+TEST(sceneThreads, BuildingASceneWithAStructureKeepsTheRequestedThreadCount) {
+  const int before = omp_get_max_threads();
+  for (const int requested : {2, 3}) {
+    omp_set_num_threads(requested);
+    {
+      auto cf = CaseFile::load(case_file, "", {});
+      auto sim = build(*cf);
+      EXPECT_EQ(omp_get_max_threads(), requested) << "after building the scene";
+    }
+    EXPECT_EQ(omp_get_max_threads(), requested) << "after the scene (and gmsh) went away";
+  }
+  omp_set_num_threads(before);
 }
