@@ -36,8 +36,10 @@ int component_index(Section& p, int dim) {
 }
 
 template <int dim>
-std::vector<Probe> read_probes(std::optional<Section> probes, std::vector<StructureComponent<dim>>& structures,
-                               const mps::Fluid<dim>* fluid, const std::vector<CouplingComponent<dim>>& couplings) {
+std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>>& structures,
+                               const mps::Fluid<dim>* fluid, const std::vector<CouplingComponent<dim>>& couplings,
+                               const Vec<dim>& gravity) {
+  auto probes = root.optional_section("probes");
   std::vector<Probe> out;
   if (!probes) return out;
   for (const auto& name : probes->table_keys()) {
@@ -67,7 +69,26 @@ std::vector<Probe> read_probes(std::optional<Section> probes, std::vector<Struct
         const int comp = component_index(p, dim);
         out.push_back({name, dim == 2 ? "N/m" : "N", [c, comp] { return c->audit.nodal_total[comp]; }});
       } else {
-        const double ref = p.quantity("reference_load", dim == 2 ? "N/m" : "N", {}, Range::positive());
+        // The reference load: a stated value, or the weight of a fluid block (rho |g| times its
+        // area in 2D, per unit depth, or its volume in 3D), which the interface must carry when
+        // the block rests on it between free-slip walls.
+        const std::string unit = dim == 2 ? "N/m" : "N";
+        double ref = 0.0;
+        if (p.has("reference_load") == p.has("reference_block"))
+          p.fail("reference_load", "give exactly one of reference_load and reference_block");
+        if (p.has("reference_load")) {
+          ref = p.quantity("reference_load", unit, {}, Range::positive());
+        } else {
+          const std::string bname = p.text("reference_block");
+          auto fl = root.section("fluid");
+          auto blocks = fl.section("blocks");
+          if (!blocks.has(bname)) p.fail("reference_block", "no fluid block named '" + bname + "'");
+          auto b = blocks.section(bname);
+          const auto lo = b.quantities("min", "m", dim), hi = b.quantities("max", "m", dim);
+          ref = fl.quantity("density", "kg/m^3") * gravity.norm();
+          for (int d = 0; d < dim; ++d) ref *= hi[d] - lo[d];
+          p.derived("reference_load", ref, unit);
+        }
         out.push_back({name, "1", [c, ref] { return c->audit.fie(ref); }});
       }
       continue;
@@ -130,7 +151,7 @@ std::unique_ptr<Simulation> build_dim(CaseFile& file) {
   }
   // Probes keep pointers to the components: structures and fluid live on the heap, and moving the
   // couplings vector into the simulation keeps its elements where they are.
-  auto probes = read_probes<dim>(root.optional_section("probes"), structures, fluid.get(), couplings);
+  auto probes = read_probes<dim>(root, structures, fluid.get(), couplings, gravity);
   auto checks = read_checks<dim>(root.optional_section("checks"), structures, fluid.get());
   return std::make_unique<SceneSimulation<dim>>(time, std::move(fluid), std::move(structures), std::move(couplings),
                                                 std::move(probes), std::move(checks));
