@@ -44,6 +44,7 @@ TEST(couplingInterface, BoundaryGroupFollowsTheStructure) {
 // Water 5 cm deep on the plate (no side walls: the ends slump, a few steps only).
 TEST(couplingInterface, LoadsOfAFewFluidStepsAreAudited) {
   fem::Structure<2> s = test::plate(H / 4, L);
+  std::vector<double> first_steps[2];  // nodal y totals per interpolation
   for (Interpolation m : {Interpolation::sfbi, Interpolation::kfbi}) {
     CouplingOptions o;
     o.particles.dp = dp;
@@ -70,6 +71,14 @@ TEST(couplingInterface, LoadsOfAFewFluidStepsAreAudited) {
       const ForceAudit<2> a = iface.collect_loads(s, fluid);
       // loads push down; SFBI conserves the pressure integral to round-off
       EXPECT_LE(a.nodal_total.y(), 0.0);
+      // The water block's weight, rho g h L = 98.1 N/m, is the upper bound of what the interface can
+      // carry; it carries less (measured 0.74 W in the first four steps) because the block has no
+      // side walls: its pressure falls to zero over r_e at both free ends and over dp/2 at the top.
+      // 0.6 W fails a load that is lost or halved; every load zero fails by far.
+      const double weight = 1000.0 * 9.81 * 0.05 * L;
+      EXPECT_LT(a.nodal_total.y(), -0.6 * weight) << "step " << step;
+      EXPECT_GT(a.nodal_total.y(), -weight) << "step " << step;
+      first_steps[static_cast<int>(m)].push_back(a.nodal_total.y());
       EXPECT_NEAR(a.pressure_integral.y(), -a.pressure_magnitude, 1e-12 * a.pressure_magnitude);
       if (m == Interpolation::sfbi) {
         EXPECT_NEAR((a.nodal_total - a.pressure_integral).norm(), 0.0, 1e-12 * a.pressure_magnitude);
@@ -82,6 +91,10 @@ TEST(couplingInterface, LoadsOfAFewFluidStepsAreAudited) {
     for (double p : fluid.pressures(g)) pmax = std::max(pmax, p);
     EXPECT_GT(pmax, 0.0);
   }
+  // SFBI and KFBI distribute the same pressures: their totals agree (measured 0.1 %), why 1 %:
+  // KFBI's kernel weights differ from SFBI's element shape functions at the block's free ends
+  for (std::size_t k = 0; k < first_steps[0].size(); ++k)
+    EXPECT_NEAR(first_steps[1][k], first_steps[0][k], 0.01 * std::abs(first_steps[0][k])) << "step " << k;
 }
 
 // The plate pulled away from the water at 1 m/s (move_particles_to with that velocity): the PPE

@@ -78,21 +78,52 @@ TEST(mps_WallMotion, RollingTankRotatesAboutItsCentre) {
 }
 
 TEST(mps_WallMotion, ExternalDriverSetsStateAndReadsPressure) {
-  auto prm = test::still_water_parameters();
-  prm.dt_fixed = 1e-3;
-  Fluid<2> f(prm);
-  const int tank = f.add_tank(Vec2(0, 0), Vec2(0.3, 0.2));
-  f.add_fluid_box(Vec2(0, 0), Vec2(0.3, 0.1));
-  const auto& g = f.group(tank);
-  std::vector<Vec2> x(g.reference), v(g.count, Vec2(0.01, 0));
-  for (auto& p : x) p += Vec2(1e-5, 0);
-  f.set_boundary_state(tank, x, v);
-  f.step();
-  EXPECT_EQ(f.positions()[g.first], x[0]);  // no motion law: the driver's state is kept
-  EXPECT_EQ(f.velocities()[g.first], v[0]);
-  const auto p = f.pressures(tank);
-  ASSERT_EQ(p.size(), g.count);
-  double pmax = 0;
-  for (double q : p) pmax = std::max(pmax, q);
-  EXPECT_GT(pmax, 0.0);  // the bottom carries the water's weight
+  // The same tank at rest and started impulsively to 0.01 m/s in +x by an external driver (the
+  // coupling's way of moving wall particles): the driver's state is kept, the still tank's bottom
+  // carries the water's weight, and the driven wall's velocity reaches the PPE: in the step that
+  // starts the tank the water must gain v, so the left wall pushes and the right one pulls.
+  struct Walls { double bottom, left, right; };
+  const double v0 = 0.01, dt = 1e-3, width = 0.3, depth = 0.1;
+  auto run = [&](double speed, int steps) {
+    auto prm = test::still_water_parameters();
+    prm.dt_fixed = dt;
+    Fluid<2> f(prm);
+    const int tank = f.add_tank(Vec2(0, 0), Vec2(width, 0.2));
+    f.add_fluid_box(Vec2(0, 0), Vec2(width, depth));
+    const auto& g = f.group(tank);
+    std::vector<Vec2> x(g.reference), v(g.count, Vec2(speed, 0));
+    for (auto& p : x) p += Vec2(speed * dt, 0);
+    f.set_boundary_state(tank, x, v);
+    for (int k = 0; k < steps; ++k) f.step();
+    EXPECT_EQ(f.positions()[g.first], x[0]);  // no motion law: the driver's state is kept
+    EXPECT_EQ(f.velocities()[g.first], v[0]);
+    const auto p = f.pressures(tank);
+    EXPECT_EQ(p.size(), g.count);
+    Walls w{0, 0, 0};
+    int nb = 0, nl = 0, nr = 0;
+    for (int i = 0; i < g.count; ++i) {
+      const Vec2& r = g.reference[i];
+      if (r.y() < 0 && r.y() > -prm.dp && r.x() > 0.05 && r.x() < width - 0.05) w.bottom += p[i], ++nb;  // wall row
+      if (r.y() > 0 && r.y() < depth && r.x() < 0) w.left += p[i], ++nl;
+      if (r.y() > 0 && r.y() < depth && r.x() > width) w.right += p[i], ++nr;
+    }
+    w.bottom /= std::max(nb, 1), w.left /= std::max(nl, 1), w.right /= std::max(nr, 1);
+    return w;
+  };
+  // five steps: the first step from the lattice overshoots (2x rho g h), the second has settled
+  const Walls still = run(0.0, 5);
+  const double rho_g_h = 1000.0 * 9.81 * depth;
+  // why 5 %: the wall row lies dp/2 under the water (rho g dp/2 = 5 % of rho g h), so its pressure
+  // may stand for depth h or h + dp/2; still_water's settled bottom pressure is within 1.1 %
+  EXPECT_NEAR(still.bottom, rho_g_h, 0.05 * rho_g_h) << "wall row under the still water";
+  // why 1e-6: the PPE is solved to a relative residual of 1e-8; the tank is mirror-symmetric
+  EXPECT_NEAR(still.left, still.right, 1e-6 * still.left) << "a still tank is mirror-symmetric";
+  // The starting step: a closed tank would need Delta p = rho (v0 / dt) width = 3 kPa between its
+  // walls; the free surface (p = 0) lowers the wall mean. A wall velocity the PPE did not see
+  // leaves the two walls equal, as in the still tank.
+  const Walls start = run(0.0, 1), driven = run(v0, 1);
+  const double closed_tank = 1000.0 * v0 / dt * width;
+  EXPECT_NEAR(start.left, start.right, 1e-6 * start.left);
+  EXPECT_GT(driven.left - driven.right, 0.1 * closed_tank) << "the left wall pushes into the water";
+  EXPECT_LT(driven.left - driven.right, closed_tank) << "no more than the closed tank's jump";
 }
