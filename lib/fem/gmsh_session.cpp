@@ -11,7 +11,9 @@ std::recursive_mutex& GmshSession::mutex() {
   return *m;
 }
 
-OmpThreadKeeper::OmpThreadKeeper() : threads_(omp_get_max_threads()) {}
+OmpThreadKeeper::OmpThreadKeeper(int inside) : threads_(omp_get_max_threads()) {
+  if (inside > 0) omp_set_num_threads(inside);
+}
 OmpThreadKeeper::~OmpThreadKeeper() { omp_set_num_threads(threads_); }
 
 GmshSession::GmshSession() {

@@ -11,10 +11,12 @@ namespace mpsfem::fem {
 
 /// Keeps the OpenMP thread count across calls into gmsh. gmsh's General.NumThreads defaults to 1
 /// and gmsh::initialize (and meshing) apply it with omp_set_num_threads, which silently made every
-/// run with a structure single-threaded; the keeper restores the count the caller had.
+/// run with a structure single-threaded; the keeper restores the count the caller had. With
+/// `inside` > 0 it sets that count for its scope: meshing runs with 1, because gmsh 4.8's threaded
+/// 1D meshing (GEdge::mesh in an OpenMP region) aborts now and then (seen in ~1 of 50-100 runs).
 class OmpThreadKeeper {
 public:
-  OmpThreadKeeper();
+  explicit OmpThreadKeeper(int inside = 0);
   ~OmpThreadKeeper();
   OmpThreadKeeper(const OmpThreadKeeper&) = delete;
   OmpThreadKeeper& operator=(const OmpThreadKeeper&) = delete;

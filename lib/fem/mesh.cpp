@@ -124,7 +124,7 @@ Mesh<dim> mesh_from_geo(const std::string& geo_path, const MeshOptions& options)
   if (!(options.element_size > 0))
     throw InputError(geo_path, "element_size", "element size must be positive");
 
-  const OmpThreadKeeper keep;  // opening and meshing apply gmsh's General.NumThreads
+  const OmpThreadKeeper keep(1);  // mesh on one thread; opening and meshing apply gmsh's General.NumThreads
   auto session = GmshSession::acquire(options.verbose);
   std::lock_guard lock(GmshSession::mutex());
   gmsh::clear();
