@@ -14,6 +14,7 @@
 #include "io/killed_file_recovery.hpp"
 #include "bench.hpp"
 #include "scene/simulation.hpp"
+#include "validation/src/run_folder.hpp"
 #include "validation/src/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -65,6 +66,7 @@ int run_command(const std::string& case_arg, const std::string& out, const std::
   const auto result = sim->run(o);
   print_stage_table(result);
   if (result.interrupted) throw Interrupted(result.failure);
+  validation::write_run_summary(o.out_dir, result);
   if (result.failed) throw NumericalError(result.failure);
   return 0;
 }
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
   CLI::App app{"mpsfem: partitioned MPS-FEM solver and V&V suite (Zhang, Zhao & Wan 2021)"};
   app.require_subcommand(1);
 
-  std::string case_arg, out, tier, reference_dir;
+  std::string case_arg, out, tier, reference_dir, from;
   std::vector<std::string> sets, vary;
   bool no_plots = false;
 
@@ -93,6 +95,9 @@ int main(int argc, char** argv) {
   validate->add_option("--reference-dir", reference_dir,
                        "directory of the public reference curves (default: $MPSFEM_REFERENCE_DIR)");
   validate->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
+  validate->add_option("--from", from,
+                       "re-evaluate an earlier validate's output folder (or one run's folder, as the base run) "
+                       "without running: metrics, gates, tables, figures (default --out: that folder)");
 
   auto* sweep = app.add_subcommand("sweep", "run the product of varied values; tabulate metrics against cost");
   sweep->add_option("case", case_arg, "case directory or case file")->required();
@@ -140,7 +145,9 @@ int main(int argc, char** argv) {
     vo.python = MPSFEM_PYTHON;
     vo.plot_script = fs::path(MPSFEM_SOURCE_DIR) / "validation/plots/plot_validation.py";
     if (validate->parsed()) {
-      vo.out_dir = out.empty() ? fs::path("out") / (case_name_of(vo.case_file) + "-" + tier) : fs::path(out);
+      vo.from_dir = from;
+      vo.out_dir = !out.empty() ? fs::path(out) : !from.empty() ? fs::path(from)
+                                                                 : fs::path("out") / (case_name_of(vo.case_file) + "-" + tier);
       return validation::validate(vo);
     }
     validation::SweepOptions so;

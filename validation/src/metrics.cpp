@@ -18,20 +18,42 @@ std::vector<double> upward_crossings(const TimeSeries& s, double level) {
   return c;
 }
 
+// Time mean of the piecewise-linear s over [a, b].
+double time_mean(const TimeSeries& s, double a, double b) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const double t0 = std::max(s.t[i - 1], a), t1 = std::min(s.t[i], b);
+    if (t1 <= t0) continue;
+    const double slope = (s.y[i] - s.y[i - 1]) / (s.t[i] - s.t[i - 1]);
+    sum += (s.y[i - 1] + slope * (0.5 * (t0 + t1) - s.t[i - 1])) * (t1 - t0);
+  }
+  return sum / (b - a);
+}
+
 }  // namespace
 
+std::vector<double> cycle_crossings(const TimeSeries& s) {
+  if (s.size() < 3) return {};
+  double level = mean(s.y);
+  auto c = upward_crossings(s, level);
+  // A sine's level is exact after one pass; a few more settle a drifting or decaying signal.
+  for (int pass = 0; pass < 10 && c.size() >= 2; ++pass) {
+    const double next = time_mean(s, c.front(), c.back());
+    if (next == level) break;
+    level = next;
+    c = upward_crossings(s, level);
+  }
+  return c;
+}
+
 std::optional<double> oscillation_period(const TimeSeries& s) {
-  if (s.size() < 3) return std::nullopt;
-  // The level is the mean over whole cycles, so that a truncated last cycle does not bias it.
-  auto c = upward_crossings(s, mean(s.y));
-  if (c.size() >= 2) c = upward_crossings(s.window(c.front(), c.back()), mean(s.window(c.front(), c.back()).y));
+  const auto c = cycle_crossings(s);
   if (c.size() < 2) return std::nullopt;
   return (c.back() - c.front()) / static_cast<double>(c.size() - 1);
 }
 
 std::optional<double> oscillation_amplitude(const TimeSeries& s) {
-  if (s.size() < 3) return std::nullopt;
-  const auto c = upward_crossings(s, mean(s.y));
+  const auto c = cycle_crossings(s);
   if (c.size() < 2) return std::nullopt;
   double sum = 0.0;
   for (std::size_t k = 0; k + 1 < c.size(); ++k) {
@@ -110,10 +132,53 @@ double peak(const TimeSeries& s) {
   return s.empty() ? std::nan("") : *std::max_element(s.y.begin(), s.y.end());
 }
 
-std::optional<double> observed_order(double f1, double f2, double f3, double r) {
-  const double d12 = std::abs(f1 - f2), d23 = std::abs(f2 - f3);
-  if (d23 == 0.0 || d12 <= d23) return std::nullopt;
-  return std::log(d12 / d23) / std::log(r);
+double peak_time(const TimeSeries& s) {
+  return s.empty() ? std::nan("") : s.t[std::max_element(s.y.begin(), s.y.end()) - s.y.begin()];
+}
+
+double band_fraction(const TimeSeries& s, const TimeSeries& lower, const TimeSeries& upper) {
+  if (lower.empty() || upper.empty()) return std::nan("");
+  const double a = std::max(lower.t.front(), upper.t.front()), b = std::min(lower.t.back(), upper.t.back());
+  long n = 0, inside = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.t[i] < a || s.t[i] > b) continue;
+    ++n;
+    inside += s.y[i] >= lower.at(s.t[i]) && s.y[i] <= upper.at(s.t[i]);
+  }
+  return n ? static_cast<double>(inside) / static_cast<double>(n) : std::nan("");
+}
+
+std::optional<double> observed_order(double e_coarse, double e_fine, double h_coarse, double h_fine) {
+  if (!(e_fine > 0.0) || !(e_coarse > e_fine) || !(h_fine > 0.0) || !(h_coarse > h_fine)) return std::nullopt;
+  return std::log(e_coarse / e_fine) / std::log(h_coarse / h_fine);
+}
+
+std::optional<GridConvergence> grid_convergence_index(double f_coarse, double f_medium, double f_fine, double h_coarse,
+                                                      double h_medium, double h_fine, double safety_factor) {
+  const double e32 = f_coarse - f_medium, e21 = f_medium - f_fine;
+  if (!(e32 != 0.0 && e21 != 0.0 && (e32 > 0.0) == (e21 > 0.0) && f_fine != 0.0 && f_medium != 0.0) ||
+      !(h_fine > 0.0 && h_medium > h_fine && h_coarse > h_medium))
+    return std::nullopt;
+  const double r21 = h_medium / h_fine, r32 = h_coarse / h_medium, ratio = std::abs(e32 / e21);
+  std::optional<double> p;
+  if (std::abs(r21 - r32) <= 1e-12 * r21) {
+    p = observed_order(std::abs(e32), std::abs(e21), r21, 1.0);
+  } else {
+    // ln of the differences' ratio of f0 + C h^p minus the measured one: increasing in p, so bisection.
+    const auto F = [&](double q) {
+      return q * std::log(r21) + std::log((std::pow(r32, q) - 1.0) / (std::pow(r21, q) - 1.0)) - std::log(ratio);
+    };
+    double lo = 1e-6, hi = 50.0;
+    if (F(lo) > 0.0 || F(hi) < 0.0) return std::nullopt;
+    for (int i = 0; i < 200; ++i) (F(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    p = 0.5 * (lo + hi);
+  }
+  if (!p) return std::nullopt;
+  const double a21 = std::pow(r21, *p), a32 = std::pow(r32, *p);
+  GridConvergence g{*p, safety_factor * std::abs(e21 / f_fine) / (a21 - 1.0),
+                    safety_factor * std::abs(e32 / f_medium) / (a32 - 1.0), 0.0};
+  g.asymptotic_ratio = g.gci_coarse / (a21 * g.gci_fine);
+  return g;
 }
 
 }  // namespace mpsfem::validation

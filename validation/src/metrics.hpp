@@ -2,16 +2,22 @@
 // Error measures of a computed signal against a reference. Each is a plain function so that it
 // can be tested on signals with a known answer.
 #include <optional>
+#include <vector>
 
 #include "core/time_series.hpp"
 
 namespace mpsfem::validation {
 
-/// Mean period from upward crossings of the mean level (linear interpolation between samples).
-/// nullopt when fewer than two crossings.
+/// Upward crossings of the mean level over whole cycles (linear interpolation between samples),
+/// found on the whole series. The level starts as the mean of all samples and is then the time
+/// mean between the first and the last crossing, iterated until it settles: a truncated first or
+/// last cycle neither biases the level nor drops a whole cycle. Fewer than two: no whole cycle.
+std::vector<double> cycle_crossings(const TimeSeries& s);
+
+/// Mean period over the whole cycles between cycle_crossings; nullopt when fewer than two crossings.
 std::optional<double> oscillation_period(const TimeSeries& s);
 
-/// Mean half peak-to-peak amplitude over the complete cycles between upward mean crossings.
+/// Mean half peak-to-peak amplitude over the same whole cycles.
 std::optional<double> oscillation_amplitude(const TimeSeries& s);
 
 /// RMSE in the form of the paper's eq. (37): sqrt(mean_i (d(t_i) - ref(t_i))^2) over the samples of
@@ -36,11 +42,36 @@ std::optional<double> first_crossing(const TimeSeries& s, double level);
 /// Trapezoidal integral of s over its samples.
 double integral(const TimeSeries& s);
 
-/// Largest value of s (signed max).
+/// Largest value of s (signed max), NaN when empty.
 double peak(const TimeSeries& s);
+/// Time of the (first) largest value of s, NaN when empty.
+double peak_time(const TimeSeries& s);
 
-/// Observed order of convergence from three solutions at refinement ratio r (h1 > h2 > h3):
-/// p = ln(|f1 - f2| / |f2 - f3|) / ln r. nullopt when the differences do not shrink monotonically.
-std::optional<double> observed_order(double f1, double f2, double f3, double r);
+/// Fraction of the samples of s, among those inside both curves' time spans, that lie between
+/// `lower` and `upper` (both interpolated at the sample times, bounds included); NaN when no
+/// sample lies inside the spans.
+double band_fraction(const TimeSeries& s, const TimeSeries& lower, const TimeSeries& upper);
+
+/// Observed order of convergence from two errors: p = ln(e_coarse / e_fine) / ln(h_coarse / h_fine).
+/// With the differences of three solutions at a constant ratio r, (|f1 - f2|, |f2 - f3|, r, 1) gives
+/// Roache's p. nullopt unless both errors are > 0, h_coarse > h_fine and the error shrinks.
+std::optional<double> observed_order(double e_coarse, double e_fine, double h_coarse, double h_fine);
+
+/// Roache's grid convergence index of three solutions (Roache 1998, Verification and Validation in
+/// Computational Science; Celik et al. 2008, J. Fluids Eng. 130:078001, for unequal ratios), as a
+/// fraction of the finer solution of each pair.
+struct GridConvergence {
+  double p;                 // observed order from the three solutions
+  double gci_fine;          // Fs |e21| / (r21^p - 1), e21 = (f_medium - f_fine) / f_fine, r21 = h_medium / h_fine
+  double gci_coarse;        // Fs |e32| / (r32^p - 1), e32 = (f_coarse - f_medium) / f_medium, r32 = h_coarse / h_medium
+  double asymptotic_ratio;  // gci_coarse / (r21^p gci_fine): ~1 in the asymptotic range. With p from the
+                            // same three solutions it equals |f_fine / f_medium|.
+};
+/// p solves |f_coarse - f_medium| / |f_medium - f_fine| = r21^p (r32^p - 1) / (r21^p - 1) (a
+/// solution f = f0 + C h^p); at r21 = r32 = r that is observed_order(|f_c - f_m|, |f_m - f_f|, r, 1).
+/// nullopt when a difference or a finer solution is zero, the differences change sign
+/// (oscillatory convergence), the h are not decreasing, or no p in (0, 50] fits.
+std::optional<GridConvergence> grid_convergence_index(double f_coarse, double f_medium, double f_fine, double h_coarse,
+                                                      double h_medium, double h_fine, double safety_factor = 1.25);
 
 }  // namespace mpsfem::validation

@@ -1,12 +1,17 @@
 #include "validation/src/plan.hpp"
 
+#include <algorithm>
+
 #include <sstream>
 
 namespace mpsfem::validation {
 
 std::string MetricSpec::definition() const {
-  if (kind == "period_rel_error") return "|T - T_ref| / T_ref, T from upward mean crossings of '" + probe + "'";
-  if (kind == "amplitude_rel_error") return "|A - A_ref| / A_ref, A = mean half peak-to-peak per cycle of '" + probe + "'";
+  if (kind == "period_rel_error")
+    return "|T - T_ref| / T_ref, T the mean period of the whole cycles between upward crossings of the whole-cycle mean of '" +
+           probe + "'";
+  if (kind == "amplitude_rel_error")
+    return "|A - A_ref| / A_ref, A = mean half peak-to-peak over the same whole cycles of '" + probe + "'";
   if (kind == "rmse") return "sqrt(mean_i (d(t_i) - ref(t_i))^2) over the output samples of '" + probe + "' (eq. 37 form)";
   if (kind == "rmse_to_value") return "sqrt(mean_i (d(t_i) - d0)^2) over the output samples of '" + probe + "' (eq. 37)";
   if (kind == "epsilon_percent")
@@ -24,7 +29,35 @@ std::string MetricSpec::definition() const {
   if (kind == "arrival_time_error")
     return "|t_arrival - t_arrival,ref| / t_arrival,ref, first time '" + probe + "' exceeds " + std::to_string(threshold);
   if (kind == "impulse_rel_error") return "|int p dt - int p_ref dt| / int p_ref dt of '" + probe + "' over the window";
+  if (kind == "peak_time") return "time [s] of the max of '" + probe + "' over the window";
+  if (kind == "peak_time_rel_error")
+    return "|t_peak - t_peak,ref| / t_peak,ref, t_peak the time of the max of '" + probe + "' and of the reference curve over the window";
+  if (kind == "band_fraction")
+    return "fraction of the samples of '" + probe + "' over the window (inside both curves' spans) lying between '" +
+           reference + "' (lower) and '" + reference_upper + "' (upper), interpolated at the sample times";
+  if (kind == "count_per_step")
+    return "final value of the counter '" + probe + "' / the run's steps (e.g. halved or accepted-unconverged steps)";
+  if (kind == "peak_over_reference_peak")
+    return "max of '" + probe + "' over the window / max of the reference curve over the same window";
   return kind;
+}
+
+const std::vector<std::string>& metric_kinds() {
+  static const std::vector<std::string> kinds{
+      "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
+      "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_over_reference", "range",
+      "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
+      "peak_over_reference_peak", "count_per_step"};
+  return kinds;
+}
+
+bool is_time_error(const std::string& kind) {
+  return kind == "period_rel_error" || kind == "arrival_time_error" || kind == "peak_time_rel_error";
+}
+
+bool is_relative_error(const std::string& kind) {
+  return is_time_error(kind) || kind == "amplitude_rel_error" || kind == "peak_rel_error" ||
+         kind == "tail_mean_rel_error" || kind == "mean_rel_error" || kind == "impulse_rel_error";
 }
 
 const ReferenceSpec* Plan::reference(const std::string& name) const {
@@ -53,6 +86,7 @@ Plan Plan::read(Section v) {
         r.time_scale = s.quantity("time_scale", "1", 1.0, Range::positive());
         r.value_scale = s.quantity("value_scale", "1", 1.0);
         r.style = s.text("style", std::string(), {"", "points", "line"});
+        r.zero_at_start = s.flag("zero_at_start", false);
       } else {
         const std::string unit = s.text("unit", std::string("1"));
         r.value = s.quantity("value", unit);
@@ -65,13 +99,13 @@ Plan Plan::read(Section v) {
       auto s = ms->section(name);
       MetricSpec m;
       m.name = name;
-      m.kind = s.text("kind", {},
-                      {"period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent",
-                       "peak_rel_error", "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max",
-                       "max_over_reference", "range", "arrival_time_error", "impulse_rel_error"});
+      m.kind = s.text("kind", {}, metric_kinds());
       m.probe = s.text("probe");
-      const bool needs_reference = m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "range";
+      const bool needs_reference =
+          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "range" && m.kind != "peak_time" &&
+          m.kind != "count_per_step";
       m.reference = s.text("reference", needs_reference ? std::nullopt : std::optional<std::string>(""));
+      if (m.kind == "band_fraction") m.reference_upper = s.text("reference_upper");
       m.t_start = s.quantity("t_start", "s", 0.0, Range::non_negative());
       m.t_end = s.quantity("t_end", "s", 1e300, Range::positive());
       if (m.kind == "arrival_time_error") m.threshold = s.quantity("threshold", "1");
@@ -84,15 +118,27 @@ Plan Plan::read(Section v) {
       }
       if (m.limit && m.range) s.fail("range", "give either limit or range, not both");
       m.why = s.text("why");
-      if (!m.reference.empty() && !plan.reference(m.reference))
-        s.fail("reference", "no reference named '" + m.reference + "' in [validation.references]");
+      // Kinds that read the reference's curve: a published scalar ("value") has none.
+      const bool needs_curve = m.kind == "epsilon_percent" || m.kind == "arrival_time_error" ||
+                               m.kind == "impulse_rel_error" || m.kind == "peak_time_rel_error" ||
+                               m.kind == "band_fraction" || m.kind == "peak_over_reference_peak";
+      using KeyName = std::pair<std::string, std::string>;
+      for (const auto& [key, name] : {KeyName{"reference", m.reference}, KeyName{"reference_upper", m.reference_upper}}) {
+        if (name.empty()) continue;
+        const auto* r = plan.reference(name);
+        if (!r) s.fail(key, "no reference named '" + name + "' in [validation.references]");
+        if (needs_curve && r->kind == "value") s.fail(key, "kind '" + m.kind + "' needs a curve; '" + name + "' is a value");
+      }
       plan.metrics.push_back(m);
     }
   }
   auto c = v.optional_section("convergence");
+  if (c && c->has("slack"))
+    c->fail("slack", "replaced by relative_slack (dimensionless): the gate now passes when every next finer value "
+                     "q_{i+1} <= q_i * (1 + relative_slack); rename the key and give a relative tolerance");
   if (c && !c->flag("enabled", true)) {
     c->skip("parameter"), c->skip("linked"), c->skip("values"), c->skip("labels"), c->skip("metrics"), c->skip("finest"),
-        c->skip("finest_label"), c->skip("slack"), c->skip("why");
+        c->skip("finest_label"), c->skip("relative_slack"), c->skip("absolute_slack"), c->skip("why");
     c.reset();
   }
   if (c) {
@@ -107,7 +153,15 @@ Plan Plan::read(Section v) {
       cs.finest = c->literal_list("finest").front();
       cs.finest_label = c->text("finest_label", cs.finest);
     }
-    cs.slack = c->quantity("slack", "1", 0.0, Range::non_negative());
+    cs.relative_slack = c->quantity("relative_slack", "1", std::nullopt, Range::non_negative());
+    // [validation.convergence.absolute_slack]: per metric, in the metric's own unit, a floor for
+    // quantities that level off near zero (a relative slack alone fails 0.005 -> 0.007).
+    if (auto a = c->optional_section("absolute_slack"))
+      for (const auto& m : a->value_keys()) {
+        if (std::find(cs.metrics.begin(), cs.metrics.end(), m) == cs.metrics.end())
+          a->fail(m, "not a metric of this convergence study");
+        cs.absolute_slack[m] = a->quantity(m, "1", std::nullopt, Range::non_negative());
+      }
     cs.why = c->text("why");
     for (const auto& m : cs.metrics) {
       bool found = false;
@@ -123,6 +177,7 @@ Plan Plan::read(Section v) {
       var.name = name;
       var.overrides = s.text_list("set");
       var.description = s.text("description", std::string());
+      var.model_uncertainty = s.flag("model_uncertainty", false);
       plan.variants.push_back(var);
     }
   }

@@ -23,15 +23,15 @@ struct ReferenceSpec {
   double value = 0.0;     // value: a published scalar (SI)
   std::string source;     // citation, for reports
   std::string style;      // curve: "points" | "line" in figures; empty: points below 30 samples
+  bool zero_at_start = false;  // curve: subtract the first row's value (a digitization's offset)
 };
 
 struct MetricSpec {
   std::string name;
-  std::string kind;  // period_rel_error | amplitude_rel_error | rmse | rmse_to_value | epsilon_percent |
-                     // peak_rel_error | tail_mean_rel_error | tail_mean | tail_std | mean_rel_error | max |
-                     // max_over_reference | range | arrival_time_error | impulse_rel_error
+  std::string kind;  // one of metric_kinds()
   std::string probe;
   std::string reference;
+  std::string reference_upper;  // band_fraction: the upper curve (`reference` is the lower one)
   std::string run = "base";  // "base" or a variant name
   std::optional<double> limit;                 // pass when value <= limit
   std::optional<std::pair<double, double>> range;  // pass when value within [lo, hi]
@@ -42,18 +42,27 @@ struct MetricSpec {
   std::string definition() const;
 };
 
+/// Every metric kind the plan accepts.
+const std::vector<std::string>& metric_kinds();
+/// Kinds whose value is |measured - reference| / |reference| of a time (early / late) or of
+/// another quantity (above / below).
+bool is_relative_error(const std::string& kind);
+bool is_time_error(const std::string& kind);
+
 struct ConvergenceSpec {
   std::string parameter;                // dotted key varied, coarse to fine
   std::vector<std::string> linked;      // further keys that take the same value (e.g. L = dp)
   std::vector<std::string> values;      // TOML text of each value, e.g. "\"6 mm\""
   std::vector<std::string> labels;      // for tables and legends
   std::vector<std::string> metrics;     // which metrics must not grow as the parameter is refined
-  // With a finest value, the gate is self-convergence: |q(h) - q(finest)| / |q(finest)| of each
-  // metric's measured quantity q must not grow as h shrinks (the reference solution's own model
-  // error, e.g. thin-plate vs 2D elasticity, then does not mask convergence).
-  std::string finest;                   // TOML text; empty: gate on the metrics' errors themselves
+  // With a finest value, the gate is self-convergence: q = |m(h) - m(finest)| / |m(finest)| of each
+  // metric's measured quantity m (the reference solution's own model error, e.g. thin-plate vs 2D
+  // elasticity, then does not mask convergence); without one, q is the metric's value. The gate
+  // passes when every next finer q satisfies q_{i+1} <= q_i (1 + relative_slack).
+  std::string finest;                   // TOML text; empty: gate on the metrics' values themselves
   std::string finest_label;
-  double slack = 0.0;                   // tolerated growth (absolute)
+  double relative_slack = 0.0;          // tolerated relative growth from one value to the next finer
+  std::map<std::string, double> absolute_slack;  // per metric, in its unit: the growth always tolerated
   std::string why;
 };
 
@@ -61,6 +70,9 @@ struct VariantSpec {
   std::string name;
   std::vector<std::string> overrides;  // key=value
   std::string description;
+  // Another reading of an uncertain model input (e.g. a gate's motion): every gated base metric is
+  // also evaluated on this run and their spread reported beside it (not gated).
+  bool model_uncertainty = false;
 };
 
 struct FigureSpec {

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -15,8 +17,10 @@
 #include "scene/simulation.hpp"
 #include "validation/src/analytical.hpp"
 #include "validation/src/curve_file.hpp"
+#include "validation/src/gates.hpp"
 #include "validation/src/metrics.hpp"
 #include "validation/src/plan.hpp"
+#include "validation/src/run_folder.hpp"
 #include "validation/src/static_reference.hpp"
 
 namespace fs = std::filesystem;
@@ -33,23 +37,9 @@ struct Run {
   scene::RunResult result;
   bool failed = false;
   std::string failure;
-};
-
-struct MetricResult {
-  std::string name, run, definition, reference, why, missing;
-  double value = std::nan("");
-  double measured = std::nan("");  // the quantity the error is of (a period, an amplitude, a mean)
-  double reference_value = std::nan("");  // the reference's value of it (the sign of an error is measured vs this)
-  std::optional<double> limit;
-  std::optional<std::pair<double, double>> range;
-  bool pass = false;
-};
-
-struct Reference {
-  TimeSeries curve;
-  std::map<std::string, double> scalars;
-  std::string description;
-  std::string missing;  // non-empty: why it is not available
+  bool summary_known = true;  // --from without run.toml: steps, sizes, cost unknown
+  std::string unavailable;    // --from: why the run's data is missing (its metrics are then not passed)
+  RunStatus status() const { return {name, failed, failure, result.simulated_time_s, result.steps, unavailable}; }
 };
 
 // Loads and builds one run; every input error surfaces here, before anything is written.
@@ -83,153 +73,169 @@ void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
   ro.parameters_json = r.file->resolved_json();
   r.result = r.sim->run(ro);
   if (r.result.interrupted) throw Interrupted(r.result.failure);
+  write_run_summary(dir, r.result);
   r.failed = r.result.failed;
   r.failure = r.result.failure;
   if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
 }
 
-Reference resolve(const ReferenceSpec& spec, const std::string& probe, const Run& run, const ValidateOptions& o) {
-  Reference ref;
-  if (spec.kind == "analytical") {
-    auto a = spec.solution == "static_structure"
-                 ? static_structure(*run.file, spec.target, spec.block, probe, run.sim->end_time())
-                 : analytical_solution(spec.solution, spec.target, spec.block, probe, run.file->resolved(),
-                                       run.sim->end_time(), o.case_file.string());
-    ref.curve = a.curve;
-    ref.scalars = a.scalars;
-    ref.description = "analytical: " + a.formula;
-  } else if (spec.kind == "value") {
-    ref.scalars["value"] = spec.value;
-    std::ostringstream os;
-    os << "value " << spec.value << (spec.source.empty() ? "" : " (" + spec.source + ")");
-    ref.description = os.str();
-  } else {
-    if (o.reference_dir.empty()) {
-      ref.missing = "no reference directory: pass --reference-dir or set MPSFEM_REFERENCE_DIR (needed for " +
-                    spec.file + ")";
-      return ref;
-    }
-    const fs::path p = o.reference_dir / spec.file;
-    if (!fs::exists(p)) {
-      ref.missing = "reference file missing: " + p.string();
-      return ref;
-    }
-    ref.curve = read_curve(p.string(), spec.time_column, spec.value_column, spec.time_scale, spec.value_scale);
-    ref.description = "curve " + p.string() + (spec.source.empty() ? "" : " (" + spec.source + ")");
-  }
-  return ref;
-}
-
-std::optional<double> scalar_or(const Reference& r, const std::string& key, std::optional<double> from_curve) {
-  auto it = r.scalars.find(key);
-  if (it != r.scalars.end()) return it->second;
-  if (r.scalars.count("value")) return r.scalars.at("value");
-  return from_curve;
-}
-
-MetricResult evaluate(const MetricSpec& m, const Run& run, const Plan& plan, const ValidateOptions& o) {
-  MetricResult res;
-  res.name = m.name;
-  res.run = run.name;
-  res.definition = m.definition();
-  res.why = m.why;
-  res.limit = m.limit;
-  res.range = m.range;
-  auto it = run.result.probes.find(m.probe);
-  if (it == run.result.probes.end()) {
-    res.missing = "no probe named '" + m.probe + "' in this run";
-    return res;
-  }
-  const TimeSeries d = it->second.window(m.t_start, m.t_end);
-  if (d.size() < 2) {
-    res.missing = "fewer than two samples of '" + m.probe + "' in the window";
-    return res;
-  }
-  Reference ref;
-  if (!m.reference.empty()) {
-    ref = resolve(*plan.reference(m.reference), m.probe, run, o);
-    res.reference = ref.missing.empty() ? ref.description : ref.missing;
-    if (!ref.missing.empty()) {
-      res.missing = ref.missing;
-      return res;
-    }
-  }
-  const double t0 = d.t.empty() ? 0.0 : d.t.front(), t1 = d.t.empty() ? 0.0 : d.t.back();
-  auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
-  if (m.kind == "period_rel_error") {
-    const auto T = oscillation_period(d);
-    const auto Tref = scalar_or(ref, "period", oscillation_period(ref.curve));
-    if (T && Tref) res.measured = *T, res.reference_value = *Tref;
-    else res.missing = "fewer than two oscillation cycles";
-  } else if (m.kind == "amplitude_rel_error") {
-    const auto A = oscillation_amplitude(d);
-    const auto Aref = scalar_or(ref, "amplitude", oscillation_amplitude(ref.curve));
-    if (A && Aref) res.measured = *A, res.reference_value = *Aref;
-    else res.missing = "fewer than two oscillation cycles";
-  } else if (m.kind == "rmse") {
-    const double a = ref.curve.empty() ? t0 : std::max(t0, ref.curve.t.front());
-    const double b = ref.curve.empty() ? t1 : std::min(t1, ref.curve.t.back());
-    res.value = ref.curve.empty() ? rmse_constant(d, *scalar_or(ref, "steady_value", std::nullopt), a, b)
-                                  : rmse(d, ref.curve, a, b);
-  } else if (m.kind == "rmse_to_value") {
-    res.value = rmse_constant(d, *scalar_or(ref, "steady_value", std::nullopt), t0, t1);
-  } else if (m.kind == "epsilon_percent") {
-    res.value = epsilon_percent(d, ref.curve);
-  } else if (m.kind == "peak_rel_error") {
-    const auto p = scalar_or(ref, "peak", ref.curve.empty() ? std::nullopt : std::optional<double>(peak(ref.curve)));
-    res.measured = peak(d);
-    res.reference_value = *p;
-  } else if (m.kind == "tail_mean_rel_error") {
-    res.measured = tail_mean(d, m.tail_fraction);
-    res.reference_value = *scalar_or(ref, "steady_value", std::nullopt);
-  } else if (m.kind == "tail_mean") {
-    res.value = res.measured = tail_mean(d, m.tail_fraction);
-  } else if (m.kind == "tail_std") {
-    res.value = res.measured = tail_std(d, m.tail_fraction);
-  } else if (m.kind == "mean_rel_error") {
-    res.measured = tail_mean(d, 1.0);
-    res.reference_value = *scalar_or(ref, "value", std::nullopt);
-  } else if (m.kind == "max") {
-    res.value = res.measured = peak(d);
-  } else if (m.kind == "max_over_reference") {
-    res.measured = peak(d);
-    res.value = res.measured / *scalar_or(ref, "value", std::nullopt);
-  } else if (m.kind == "range") {
-    TimeSeries neg = d;
-    for (auto& y : neg.y) y = -y;
-    res.value = res.measured = peak(d) + peak(neg);
-  } else if (m.kind == "arrival_time_error") {
-    const auto ta = first_crossing(d, m.threshold), tr = first_crossing(ref.curve.window(m.t_start, m.t_end), m.threshold);
-    if (ta && tr) res.measured = *ta, res.reference_value = *tr;
-    else res.missing = ta ? "the reference never exceeds the threshold" : "the probe never exceeds the threshold";
-  } else if (m.kind == "impulse_rel_error") {
-    res.measured = integral(d);
-    res.reference_value = integral(ref.curve.window(m.t_start, m.t_end));
-  }
-  // the relative errors: |measured - reference| / |reference|
-  if (std::isfinite(res.reference_value)) res.value = rel(res.measured, res.reference_value);
-  if (!std::isfinite(res.measured)) res.measured = res.value;
-  // A stopped run fails its gates, but its value over the part it computed is still reported.
-  if (run.failed) {
-    std::ostringstream os;
-    os << "run failed at t = " << run.result.simulated_time_s << " s (value over the computed part only): " << run.failure;
-    res.missing = os.str();
-  }
-  if (!std::isfinite(res.value) && res.missing.empty()) res.missing = "metric is not finite";
-  if (res.missing.empty()) {
-    if (m.limit) res.pass = res.value <= *m.limit;
-    else if (m.range) res.pass = res.value >= m.range->first && res.value <= m.range->second;
-    else res.pass = true;  // reported, not gated
-  }
-  return res;
-}
-
 std::string fmt(double v) {
-  if (!std::isfinite(v)) return "n/a";
+  if (!std::isfinite(v)) return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : "n/a";
   std::ostringstream os;
   os << std::setprecision(4) << v;
   return os.str();
 }
+
+// --from: the run's probes and summary from `folder` instead of running it. The folder's
+// parameters must be the run's as resolved now (outside [validation]), else InputError.
+void load(Run& r, const fs::path& folder) {
+  r.result.out_dir = folder.string();
+  if (!fs::exists(folder / "probes.csv")) {
+    r.unavailable = (fs::is_directory(folder) ? "no probes.csv in run folder " : "run folder not found: ") + folder.string();
+    r.summary_known = false;
+    return;
+  }
+  const fs::path params = folder / "parameters.toml";
+  if (!fs::exists(params))
+    throw InputError(params.string(), "", "missing: cannot check that the run folder holds this case, tier and --set");
+  toml::table recorded;
+  try {
+    recorded = toml::parse_file(params.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(params.string(), "", std::string("not valid TOML: ") + std::string(e.description()));
+  }
+  const toml::table now = toml::parse(r.file->resolved_toml());
+  if (const auto keys = differing_keys(recorded, now, "validation"); !keys.empty()) {
+    std::ostringstream os;
+    os << "run folder " << folder.string() << " was run with other parameters than the case resolves to now "
+       << "(same case file, --tier and --set?):";
+    const auto text = [](const toml::table& t, const std::string& key) {
+      const auto v = t.at_path(key);
+      std::ostringstream s;
+      if (!v) s << "(absent)";
+      else if (v.is_floating_point()) s << std::setprecision(10) << *v.value<double>();
+      else s << v;
+      return s.str();
+    };
+    for (std::size_t k = 0; k < keys.size() && k < 5; ++k)
+      os << (k ? ";" : "") << " " << keys[k] << " = " << text(recorded, keys[k]) << " there, " << text(now, keys[k]) << " now";
+    if (keys.size() > 5) os << "; and " << keys.size() - 5 << " more";
+    throw InputError(params.string(), keys.front(), os.str());
+  }
+  auto probes = read_probes_csv(folder / "probes.csv");
+  const fs::path summary = folder / "run.toml";
+  if (fs::exists(summary)) {
+    r.result = read_run_summary(summary);
+  } else {
+    // No summary: cost unknown; a run whose probes end early stopped (it is not passed).
+    r.summary_known = false;
+    r.result.wall_time_s = r.result.peak_memory_mib = std::nan("");
+    static const std::vector<double> none;
+    const auto& any = probes.empty() ? none : probes.begin()->second.t;
+    r.result.simulated_time_s = any.empty() ? 0.0 : any.back();
+    const double dt = any.size() >= 2 ? any[any.size() - 1] - any[any.size() - 2] : 0.0;
+    if (any.empty() || any.back() + 1.5 * dt < r.sim->end_time()) {
+      r.result.failed = true;
+      r.result.failure = "probes.csv ends at t = " + fmt(r.result.simulated_time_s) + " s, before the end time " +
+                         fmt(r.sim->end_time()) + " s (no run.toml says why)";
+    }
+  }
+  r.result.probes = std::move(probes);
+  r.result.out_dir = folder.string();
+  r.failed = r.result.failed;
+  r.failure = r.result.failure;
+}
+
+void load_all(std::vector<Run>& runs, const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), "", "--from: folder not found");
+  // A single run's folder (a sweep variant, an `mpsfem run` output) is the base run.
+  const bool single = fs::exists(dir / "probes.csv");
+  for (auto& r : runs) {
+    if (single && r.name != "base") {
+      r.unavailable = "run folder not found: " + dir.string() + " holds a single run, taken as the base run";
+      r.summary_known = false;
+      continue;
+    }
+    load(r, single ? dir : dir / r.name);
+  }
+}
+
+// The references of a plan, resolved once: curves and values by name before any run starts (a
+// missing or malformed file, or no reference directory, is an InputError then), analytical
+// solutions per probe and run when first asked for.
+class References {
+public:
+  References(const Plan& plan, const ValidateOptions& o) : plan_(plan), o_(o) {}
+
+  void check(const std::set<std::string>& names) {
+    for (const auto& n : names)
+      if (plan_.reference(n)->kind != "analytical") load_curve_or_value(n);
+  }
+
+  const Reference& get(const std::string& name, const std::string& probe, const Run& run) {
+    static const Reference none;
+    if (name.empty()) return none;
+    const auto& spec = *plan_.reference(name);
+    if (spec.kind != "analytical") return load_curve_or_value(name);
+    const std::string key = name + "\n" + probe + "\n" + run.name;
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    auto a = spec.solution == "static_structure"
+                 ? static_structure(*run.file, spec.target, spec.block, probe, run.sim->end_time())
+                 : analytical_solution(spec.solution, spec.target, spec.block, probe, run.file->resolved(),
+                                       run.sim->end_time(), o_.case_file.string());
+    return cache_[key] = Reference{a.curve, a.scalars, "analytical: " + a.formula, ""};
+  }
+
+private:
+  const Reference& load_curve_or_value(const std::string& name) {
+    if (auto it = cache_.find(name); it != cache_.end()) return it->second;
+    const auto& spec = *plan_.reference(name);
+    Reference ref;
+    if (spec.kind == "value") {
+      ref.scalars["value"] = spec.value;
+      std::ostringstream os;
+      os << "value " << spec.value << (spec.source.empty() ? "" : " (" + spec.source + ")");
+      ref.description = os.str();
+    } else {
+      const std::string key = "validation.references." + name + ".file";
+      if (o_.reference_dir.empty())
+        throw InputError(o_.case_file.string(), key,
+                         "no reference directory: pass --reference-dir or set MPSFEM_REFERENCE_DIR (needed for " +
+                             spec.file + ")");
+      const fs::path p = o_.reference_dir / spec.file;
+      if (!fs::exists(p)) throw InputError(p.string(), key, "reference file missing");
+      ref.curve = read_reference_curve(p.string(), spec);
+      ref.description = "curve " + p.string() + (spec.source.empty() ? "" : " (" + spec.source + ")") +
+                        (spec.zero_at_start ? ", shifted to start at 0" : "");
+    }
+    return cache_[name] = ref;
+  }
+
+  const Plan& plan_;
+  const ValidateOptions& o_;
+  std::map<std::string, Reference> cache_;
+};
+
+// The references the metrics evaluated on the given runs (and the figures) use.
+std::set<std::string> used_references(const Plan& plan, bool base_only, bool figures) {
+  std::set<std::string> names;
+  for (const auto& m : plan.metrics)
+    if (!base_only || m.run == "base")
+      for (const auto* n : {&m.reference, &m.reference_upper})
+        if (!n->empty()) names.insert(*n);
+  if (figures)
+    for (const auto& f : plan.figures) names.insert(f.references.begin(), f.references.end());
+  return names;
+}
+
+MetricResult evaluate_run(const MetricSpec& m, const Run& r, References& refs) {
+  const auto it = r.result.probes.find(m.probe);
+  return evaluate(m, it == r.result.probes.end() ? nullptr : &it->second, refs.get(m.reference, m.probe, r), r.status(),
+                  refs.get(m.reference_upper, m.probe, r));
+}
+
+// A run's count (steps, nodes): n/a when --from found no summary.
+std::string count_text(long v, const Run& r) { return r.summary_known ? std::to_string(v) : "n/a"; }
 
 std::string gate_text(const MetricResult& m) {
   if (m.limit) return "<= " + fmt(*m.limit);
@@ -240,7 +246,7 @@ std::string gate_text(const MetricResult& m) {
 toml::table metric_json(const MetricResult& m) {
   toml::table t;
   if (std::isfinite(m.value)) t.insert("value", m.value);
-  else t.insert("value", "n/a");
+  else t.insert("value", fmt(m.value));
   if (m.limit) t.insert("limit", *m.limit);
   if (m.range) t.insert("limit", toml::array{m.range->first, m.range->second});
   if (!m.limit && !m.range) t.insert("limit", "none (reported only)");
@@ -251,6 +257,7 @@ toml::table metric_json(const MetricResult& m) {
     t.insert("measured", m.measured);
     t.insert("reference_value", m.reference_value);
   }
+  if (const auto e = signed_error(m)) t.insert("signed_error", *e);
   t.insert("reference", m.reference);
   t.insert("run", m.run);
   t.insert("definition", m.definition);
@@ -266,17 +273,10 @@ toml::array to_array(const std::vector<double>& v) {
 }
 
 toml::table run_json(const Run& r) {
-  toml::table t;
+  toml::table t = r.summary_known ? run_summary(r.result) : toml::table{{"summary", "unknown"}};
   t.insert("label", r.label);
-  t.insert("wall_time_s", r.result.wall_time_s);
-  t.insert("steps", r.result.steps);
-  t.insert("structure_nodes", r.result.size.structure_nodes);
-  t.insert("structure_elements", r.result.size.structure_elements);
-  t.insert("fluid_particles", r.result.size.fluid_particles);
-  t.insert("peak_memory_mib", r.result.peak_memory_mib);
   t.insert("out_dir", r.result.out_dir);
-  t.insert("failed", r.failed);
-  if (r.failed) t.insert("failure", r.failure);
+  if (!r.unavailable.empty()) t.insert("missing", r.unavailable);
   return t;
 }
 
@@ -286,8 +286,14 @@ void write_text(const fs::path& p, const std::string& text) {
   out << text;
 }
 
+std::string to_json(const toml::table& t) {
+  std::ostringstream os;
+  os << toml::json_formatter{t} << "\n";
+  return os.str();
+}
+
 // Series for the plots: every probe of the requested runs, and the reference curves.
-toml::table figure_json(const FigureSpec& f, const std::vector<Run*>& runs, const Plan& plan, const ValidateOptions& o,
+toml::table figure_json(const FigureSpec& f, const std::vector<Run>& runs, const Plan& plan, References& refs,
                         const fs::path& out_dir) {
   toml::table fig;
   fig.insert("name", f.name);
@@ -296,31 +302,28 @@ toml::table figure_json(const FigureSpec& f, const std::vector<Run*>& runs, cons
   fig.insert("y_label", f.y_label);
   fig.insert("file", (out_dir / (f.name + ".png")).string());
   toml::array series;
-  for (const Run* r : runs) {
+  for (const Run& r : runs) {
     bool wanted = false;
-    for (const auto& g : f.runs) wanted = wanted || g == r->group || g == r->name;
-    if (!wanted) continue;
-    auto it = r->result.probes.find(f.probe);
-    if (it == r->result.probes.end()) continue;
+    for (const auto& g : f.runs) wanted = wanted || g == r.group || g == r.name;
+    auto it = r.result.probes.find(f.probe);
+    if (!wanted || it == r.result.probes.end()) continue;
     std::vector<double> y = it->second.y;
     for (auto& v : y) v *= f.y_scale;
-    series.push_back(toml::table{{"label", r->label + (r->failed ? " (stopped)" : "")}, {"style", "line"},
+    series.push_back(toml::table{{"label", r.label + (r.failed ? " (stopped)" : "")}, {"style", "line"},
                                  {"t", to_array(it->second.t)},
                                  {"y", to_array(y)}});
   }
-  for (const auto& name : f.references) {
-    // A run that completed, else any: a curve needs no run state, an analytical solution only the
-    // scene's parameters, which a stopped run has too.
-    const Run* any = nullptr;
-    for (const Run* r : runs)
-      if (!any && !r->failed) any = r;
-    if (!any && !runs.empty()) any = runs.front();
-    if (!any) break;
-    const auto ref = resolve(*plan.reference(name), f.probe, *any, o);
-    if (!ref.missing.empty()) {
-      std::cerr << "figure " << f.name << ": " << ref.missing << "\n";
-      continue;
+  // A run that completed, else any: a curve needs no run state, an analytical solution only the
+  // scene's parameters, which a stopped run has too.
+  const Run* any = runs.empty() ? nullptr : &runs.front();
+  for (const Run& r : runs)
+    if (!r.failed && r.unavailable.empty()) {
+      any = &r;
+      break;
     }
+  for (const auto& name : f.references) {
+    if (!any) break;
+    const auto& ref = refs.get(name, f.probe, *any);
     TimeSeries c = ref.curve;
     if (c.empty() && ref.scalars.count("value"))
       c = TimeSeries{{0.0, any->sim->end_time()}, {ref.scalars.at("value"), ref.scalars.at("value")}};
@@ -346,16 +349,16 @@ void run_plots(const ValidateOptions& o, const fs::path& plot_data) {
 }
 
 void print_table(const std::vector<MetricResult>& ms, std::ostream& os) {
-  os << "\n| metric | run | value | gate | pass |\n|---|---|---|---|---|\n";
+  os << "\n| metric | run | value | signed error | gate | pass |\n|---|---|---|---|---|---|\n";
   for (const auto& m : ms) {
     std::string verdict = m.pass ? "PASS" : "FAIL";
     if (m.missing.rfind("run failed", 0) == 0)
       verdict = "FAIL (" + m.missing.substr(0, m.missing.find(')') + 1) + ": see the runs table)";
     else if (!m.missing.empty()) verdict = "FAIL (" + m.missing + ")";
-    os << "| " << m.name << " | " << m.run << " | " << fmt(m.value) << " | " << gate_text(m) << " | " << verdict << " |\n";
+    os << "| " << m.name << " | " << m.run << " | " << fmt(m.value) << " | " << signed_error_text(m) << " | "
+       << gate_text(m) << " | " << verdict << " |\n";
   }
 }
-
 
 // The numeric value of a TOML literal such as "6 mm" or 0.006 (for refinement ratios).
 double literal_value(const std::string& literal) {
@@ -369,11 +372,11 @@ double literal_value(const std::string& literal) {
   return v;
 }
 
-std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, std::vector<Run>& runs, const Plan& plan,
-                                            const ValidateOptions& o, toml::table& json, std::string& md) {
-  std::vector<Run*> study;
-  Run* finest = nullptr;
-  for (auto& r : runs) {
+std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, const std::vector<Run>& runs, const Plan& plan,
+                                            References& refs, toml::table& json, std::string& md) {
+  std::vector<const Run*> study;
+  const Run* finest = nullptr;
+  for (const auto& r : runs) {
     if (r.group == "convergence") study.push_back(&r);
     if (r.group == "convergence_reference") finest = &r;
   }
@@ -384,9 +387,23 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, std::vecto
   for (const auto& name : c.metrics)
     for (const auto& m : plan.metrics)
       if (m.name == name) {
-        for (Run* r : study) per_metric[name].push_back(evaluate(m, *r, plan, o));
-        if (finest) finest_results[name] = evaluate(m, *finest, plan, o);
+        for (const Run* r : study) per_metric[name].push_back(evaluate_run(m, *r, refs));
+        if (finest) finest_results[name] = evaluate_run(m, *finest, refs);
       }
+
+  // q of each study run: the change of the measured quantity vs the finest run, else the value.
+  std::map<std::string, std::vector<ConvergencePoint>> points;
+  for (const auto& name : c.metrics)
+    for (std::size_t i = 0; i < study.size(); ++i) {
+      const auto& e = per_metric[name][i];
+      ConvergencePoint p{study[i]->name, e.value, e.missing};
+      if (finest) {
+        const auto& f = finest_results[name];
+        p.q = std::abs(e.measured - f.measured) / std::abs(f.measured);
+        if (p.missing.empty() && !f.missing.empty()) p.missing = "finest run " + finest->name + ": " + f.missing;
+      }
+      points[name].push_back(p);
+    }
 
   std::ostringstream t;
   t << "\n## Convergence in " << c.parameter << (finest ? " (self-convergence against " + finest->label + ")" : "")
@@ -396,22 +413,26 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, std::vecto
   for (std::size_t k = 0; k < c.metrics.size(); ++k) t << (finest ? "---|---|---|" : "---|---|");
   t << "\n";
   toml::array rows;
-  std::map<std::string, std::vector<double>> change;
+  const auto size_cells = [&](const Run& r) {
+    t << " | " << count_text(r.result.size.structure_nodes, r) << " | " << count_text(r.result.size.fluid_particles, r) << " | "
+      << fmt(r.result.wall_time_s) << " |";
+  };
   for (std::size_t i = 0; i < study.size(); ++i) {
     const Run& r = *study[i];
-    t << "| " << c.labels[i] << " | " << r.result.size.structure_nodes << " | " << r.result.size.fluid_particles << " | "
-      << fmt(r.result.wall_time_s) << " |";
-    toml::table row{{"run", r.name}, {"value", h[i]}, {"wall_time_s", r.result.wall_time_s}, {"steps", r.result.steps},
-                    {"structure_nodes", r.result.size.structure_nodes}, {"fluid_particles", r.result.size.fluid_particles}};
+    t << "| " << c.labels[i];
+    size_cells(r);
+    toml::table row{{"run", r.name}, {"value", h[i]}};
+    if (r.summary_known)
+      row.insert("wall_time_s", r.result.wall_time_s), row.insert("steps", r.result.steps),
+          row.insert("structure_nodes", r.result.size.structure_nodes),
+          row.insert("fluid_particles", r.result.size.fluid_particles);
     for (const auto& name : c.metrics) {
       const auto& e = per_metric[name][i];
       t << " " << fmt(e.value) << " | " << fmt(e.measured) << " |";
       if (std::isfinite(e.value)) row.insert(name, e.value);
       if (std::isfinite(e.measured)) row.insert(name + ".measured", e.measured);
       if (finest) {
-        const double q_f = finest_results[name].measured;
-        const double d = std::abs(e.measured - q_f) / std::abs(q_f);
-        change[name].push_back(d);
+        const double d = points[name][i].q;
         t << " " << fmt(d) << " |";
         if (std::isfinite(d)) row.insert(name + ".change_vs_finest", d);
       }
@@ -420,55 +441,72 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, std::vecto
     rows.push_back(row);
   }
   if (finest) {
-    t << "| " << c.finest_label << " (finest) | " << finest->result.size.structure_nodes << " | "
-      << finest->result.size.fluid_particles << " | " << fmt(finest->result.wall_time_s) << " |";
+    t << "| " << c.finest_label << " (finest)";
+    size_cells(*finest);
     for (const auto& name : c.metrics)
       t << " " << fmt(finest_results[name].value) << " | " << fmt(finest_results[name].measured) << " | 0 |";
     t << "\n";
   }
 
   std::vector<MetricResult> gates;
-  toml::table orders;
+  toml::table orders, gcis;
+  const std::string rule = " from one " + c.parameter + " to the next finer; passes when every q_{i+1} <= q_i (1 + " +
+                           fmt(c.relative_slack) + ")";
   for (const auto& name : c.metrics) {
-    MetricResult g;
+    const auto abs_it = c.absolute_slack.find(name);
+    const double abs_slack = abs_it == c.absolute_slack.end() ? 0.0 : abs_it->second;
+    MetricResult g = convergence_gate(points[name], c.relative_slack, abs_slack);
     g.name = "convergence." + name;
+    g.kind = "convergence";
     g.run = "convergence";
     g.why = c.why;
-    std::vector<double> v;
+    const std::string floor = abs_slack > 0 ? " + max(0, " + fmt(abs_slack) + " - " + fmt(c.relative_slack) + " |q_i|)" : "";
     if (finest) {
-      v = change[name];
-      g.definition = "largest growth of |q(h) - q(finest)| / |q(finest)| (q: the measured quantity of " + name +
-                     ") from one " + c.parameter + " to the next finer; must be <= " + fmt(c.slack);
+      g.definition = "largest relative growth of q = |m(h) - m(finest)| / |m(finest)| (m: the measured quantity of " + name +
+                     ")" + rule + floor;
       g.reference = "run " + finest->name;
     } else {
-      for (const auto& e : per_metric[name]) v.push_back(e.value);
-      g.definition = "largest growth of " + name + " from one " + c.parameter + " to the next finer; must be <= " + fmt(c.slack);
-    }
-    double worst = -INFINITY;
-    bool finite = v.size() >= 2;
-    for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-      finite = finite && std::isfinite(v[i]) && std::isfinite(v[i + 1]);
-      worst = std::max(worst, v[i + 1] - v[i]);
-    }
-    g.value = worst;
-    g.limit = c.slack;
-    if (!finite) g.missing = "a convergence run has no value";
-    else g.pass = worst <= c.slack;
-    // Observed order between the two finest of the study against the finest run.
-    if (finest && v.size() >= 2 && v[v.size() - 1] > 0 && v[v.size() - 2] > 0) {
-      const std::size_t n = v.size();
-      const double p = std::log(v[n - 2] / v[n - 1]) / std::log(h[n - 2] / h[n - 1]);
-      orders.insert(name, p);
-      t << "\nobserved order of " << name << " (" << c.labels[n - 2] << " -> " << c.labels[n - 1]
-        << ", against the finest): " << fmt(p);
+      g.definition = "largest relative growth of q = " + name + rule + floor;
     }
     gates.push_back(g);
+    if (!g.missing.empty()) continue;
+    const auto& q = points[name];
+    const std::size_t n = q.size();
+    // Observed order of the change vs the finest run between the two finest of the study.
+    if (finest) {
+      const auto p = observed_order(q[n - 2].q, q[n - 1].q, h[n - 2], h[n - 1]);
+      if (p) orders.insert(name, *p);
+      t << "\nobserved order of " << name << " (" << c.labels[n - 2] << " -> " << c.labels[n - 1]
+        << ", change vs the finest): " << (p ? fmt(*p) : "n/a (the change does not shrink)");
+    }
+    // Roache's GCI of the three finest solutions (reported, not gated).
+    std::vector<double> f, hs;
+    std::vector<std::string> labels;
+    for (std::size_t i = 0; i < n; ++i) f.push_back(per_metric[name][i].measured), hs.push_back(h[i]), labels.push_back(c.labels[i]);
+    if (finest) f.push_back(finest_results[name].measured), hs.push_back(literal_value(c.finest)), labels.push_back(c.finest_label);
+    const std::size_t m = f.size();
+    if (m < 3) continue;
+    const auto gci = grid_convergence_index(f[m - 3], f[m - 2], f[m - 1], hs[m - 3], hs[m - 2], hs[m - 1]);
+    const std::string over = labels[m - 3] + ", " + labels[m - 2] + ", " + labels[m - 1];
+    t << "\nGCI of " << name << " (measured quantity, " << over << "; Fs = 1.25, reported): ";
+    if (!gci) {
+      t << "n/a (a difference is zero or changes sign)";
+      continue;
+    }
+    t << "p = " << fmt(gci->p) << ", GCI_fine = " << fmt(100.0 * gci->gci_fine) << " % (+- "
+      << fmt(gci->gci_fine * std::abs(f[m - 1])) << " on " << fmt(f[m - 1])
+      << "), asymptotic ratio GCI_coarse / (r^p GCI_fine) = " << fmt(gci->asymptotic_ratio);
+    gcis.insert(name, toml::table{{"solutions", over}, {"p", gci->p}, {"gci_fine", gci->gci_fine},
+                                  {"gci_fine_absolute", gci->gci_fine * std::abs(f[m - 1])},
+                                  {"gci_coarse", gci->gci_coarse}, {"asymptotic_ratio", gci->asymptotic_ratio}});
   }
   t << "\n";
   json.insert("parameter", c.parameter);
+  json.insert("relative_slack", c.relative_slack);
   json.insert("rows", rows);
   if (finest) json.insert("finest", run_json(*finest));
   if (!orders.empty()) json.insert("observed_order", orders);
+  if (!gcis.empty()) json.insert("gci", gcis);
   md = t.str();
   return gates;
 }
@@ -497,31 +535,53 @@ int validate(const ValidateOptions& o) {
                              "convergence_reference", key + " = " + c.finest_label + " (finest)", nullptr));
   }
   for (const auto& v : plan.variants) runs.push_back(prepare(o, v.overrides, v.name, v.name, v.name, nullptr));
+  References refs(plan, o);
+  refs.check(used_references(plan, false, true));
+  const bool from = !o.from_dir.empty();
+  if (from) load_all(runs, o.from_dir);
 
   std::cerr << "resolved parameters of the base run (SI; also in <out>/base/parameters.toml):\n"
             << runs.front().file->resolved_toml();
 
-  // 2. Run.
+  // 2. Run (or, with --from, take the runs loaded above).
   fs::create_directories(o.out_dir);
   const auto start = std::chrono::steady_clock::now();
   for (auto& r : runs) {
+    if (from) continue;
     std::cerr << "== run " << r.name << ": ";
     for (const auto& s : r.sim->active_stages()) std::cerr << s << "; ";
     std::cerr << "\n";
     execute(r, o, o.out_dir / r.name);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (from) {  // the cost of the runs re-evaluated, where known
+    wall = 0.0;
+    for (const auto& r : runs) wall += r.summary_known ? r.result.wall_time_s : std::nan("");
+  }
 
   // 3. Metrics and gates.
   std::vector<MetricResult> results;
   for (const auto& m : plan.metrics)
-    for (auto& r : runs)
-      if (r.name == m.run) results.push_back(evaluate(m, r, plan, o));
+    for (const auto& r : runs)
+      if (r.name == m.run) results.push_back(evaluate_run(m, r, refs));
   toml::table convergence_json;
-  std::vector<MetricResult> convergence_gates;
   std::string convergence_table;
-  if (plan.convergence) convergence_gates = convergence_study(*plan.convergence, runs, plan, o, convergence_json, convergence_table);
-  results.insert(results.end(), convergence_gates.begin(), convergence_gates.end());
+  if (plan.convergence) {
+    const auto gates = convergence_study(*plan.convergence, runs, plan, refs, convergence_json, convergence_table);
+    results.insert(results.end(), gates.begin(), gates.end());
+  }
+
+  // The model's uncertainty: every gated base metric on the runs of the other readings.
+  std::vector<std::string> readings;
+  for (const auto& v : plan.variants)
+    if (v.model_uncertainty) readings.push_back(v.name);
+  std::map<std::string, std::map<std::string, MetricResult>> spread;  // metric -> variant -> result
+  for (const auto& m : plan.metrics) {
+    if (m.run != "base" || (!m.limit && !m.range)) continue;
+    for (const auto& name : readings)
+      for (const auto& r : runs)
+        if (r.name == name) spread[m.name][name] = evaluate_run(m, r, refs);
+  }
 
   bool all_pass = !results.empty();
   for (const auto& m : results) all_pass = all_pass && m.pass;
@@ -529,46 +589,70 @@ int validate(const ValidateOptions& o) {
 
   // 4. metrics.json
   toml::table metrics;
-  for (const auto& m : results) metrics.insert(m.name, metric_json(m));
+  for (const auto& m : results) {
+    auto t = metric_json(m);
+    if (spread.count(m.name) && m.run == "base") {
+      toml::table v;
+      for (const auto& [name, e] : spread.at(m.name)) v.insert(name, metric_json(e));
+      t.insert("model_uncertainty", v);
+    }
+    metrics.insert(m.name, t);
+  }
   toml::table runs_json;
   for (const auto& r : runs) runs_json.insert(r.name, run_json(r));
   const Run& base = runs.front();
   toml::table doc;
   doc.insert("case", o.case_file.parent_path().filename().string());
   doc.insert("tier", o.tier);
+  if (from) doc.insert("from", o.from_dir.string());
   doc.insert("parameters", base.file->resolved());
   doc.insert("revision", scene::code_revision());
-  doc.insert("wall_time_s", wall);
+  if (std::isfinite(wall)) doc.insert("wall_time_s", wall);
+  else doc.insert("wall_time_s", "n/a");
   doc.insert("steps", base.result.steps);
   doc.insert("metrics", metrics);
   doc.insert("runs", runs_json);
   if (!convergence_json.empty()) doc.insert("convergence", convergence_json);
   doc.insert("pass", all_pass);
-  std::ostringstream js;
-  js << toml::json_formatter{doc} << "\n";
-  write_text(o.out_dir / "metrics.json", js.str());
+  write_text(o.out_dir / "metrics.json", to_json(doc));
 
   // 5. Plots.
-  std::vector<Run*> run_ptrs;
-  for (auto& r : runs) run_ptrs.push_back(&r);
   toml::array figures;
-  for (const auto& f : plan.figures) figures.push_back(figure_json(f, run_ptrs, plan, o, o.out_dir));
-  toml::table pd{{"case", doc["case"].value_or(std::string())}, {"figures", figures}};
-  std::ostringstream pjs;
-  pjs << toml::json_formatter{pd} << "\n";
-  write_text(o.out_dir / "plot_data.json", pjs.str());
+  for (const auto& f : plan.figures) figures.push_back(figure_json(f, runs, plan, refs, o.out_dir));
+  write_text(o.out_dir / "plot_data.json", to_json(toml::table{{"case", doc["case"].value_or(std::string())}, {"figures", figures}}));
   run_plots(o, o.out_dir / "plot_data.json");
 
   // 6. Summary.
   std::ostringstream table;
   table << "# " << o.case_file.parent_path().filename().string() << " (tier " << o.tier << ")\n";
+  if (from) table << "\nre-evaluated from " << o.from_dir.string() << " (no run)\n";
   print_table(results, table);
+  if (!readings.empty()) {
+    table << "\n### Model uncertainty: the gated metrics under the other readings (reported, not gated)\n\n| metric | base |";
+    for (const auto& n : readings) table << " " << n << " |";
+    table << " spread (max - min) |\n|---|---|";
+    for (std::size_t k = 0; k <= readings.size(); ++k) table << "---|";
+    table << "\n";
+    for (const auto& m : results) {
+      if (!spread.count(m.name) || m.run != "base") continue;
+      double lo = m.value, hi = m.value;
+      table << "| " << m.name << " | " << fmt(m.value) << " " << signed_error_text(m) << " |";
+      for (const auto& n : readings) {
+        const auto& e = spread.at(m.name).at(n);
+        table << " " << fmt(e.value) << " " << signed_error_text(e) << (e.missing.empty() || e.missing.rfind("run failed", 0) == 0 ? "" : " (" + e.missing + ")") << " |";
+        lo = std::min(lo, e.value), hi = std::max(hi, e.value);
+      }
+      table << " " << fmt(hi - lo) << " |\n";
+    }
+  }
   table << convergence_table;
   table << "\n| run | steps | nodes | particles | wall time [s] |\n|---|---|---|---|---|\n";
-  for (const auto& r : runs)
-    table << "| " << r.name << " | " << r.result.steps << " | " << r.result.size.structure_nodes << " | "
-          << r.result.size.fluid_particles << " | " << fmt(r.result.wall_time_s)
-          << (r.failed ? " (stopped: " + r.failure + ")" : "") << " |\n";
+  for (const auto& r : runs) {
+    std::string note = r.failed ? " (stopped: " + r.failure + ")" : "";
+    if (!r.unavailable.empty()) note = " (" + r.unavailable + ")";
+    table << "| " << r.name << " | " << count_text(r.result.steps, r) << " | " << count_text(r.result.size.structure_nodes, r) << " | "
+          << count_text(r.result.size.fluid_particles, r) << " | " << fmt(r.result.wall_time_s) << note << " |\n";
+  }
   write_text(o.out_dir / "metrics.md", table.str());
   std::cout << table.str() << "\n";
   for (const auto& f : plan.figures) std::cout << "plot: " << (o.out_dir / (f.name + ".png")).string() << "\n";
@@ -601,22 +685,28 @@ int sweep(const SweepOptions& so) {
     }
     runs.push_back(prepare(o, c, label, "sweep", label, &plan));
   }
+  References refs(plan, o);
+  refs.check(used_references(plan, true, false));
   fs::create_directories(o.out_dir);
-  std::vector<std::string> metric_names;
+  std::vector<const MetricSpec*> metrics;
   for (const auto& m : plan.metrics)
-    if (m.run == "base") metric_names.push_back(m.name);
+    if (m.run == "base") metrics.push_back(&m);
 
   std::ofstream csv(o.out_dir / "sweep.csv");
   csv << "variant";
   for (const auto& [key, values] : so.vary) csv << "," << key;
   csv << ",structure_nodes,structure_dofs,fluid_particles,steps,wall_time_s,peak_memory_mib,failed";
-  for (const auto& n : metric_names) csv << "," << n;
+  for (const auto* m : metrics) csv << "," << m->name << (is_relative_error(m->kind) ? "," + m->name + ".signed_error" : "");
   csv << "\n";
   std::ostringstream md;
   md << "| variant | nodes | particles | steps | wall time [s] |";
-  for (const auto& n : metric_names) md << " " << n << " |";
-  md << "\n|---|---|---|---|---|";
-  for (std::size_t i = 0; i < metric_names.size(); ++i) md << "---|";
+  std::size_t columns = 5;
+  for (const auto* m : metrics) {
+    md << " " << m->name << " |" << (is_relative_error(m->kind) ? " signed error |" : "");
+    columns += is_relative_error(m->kind) ? 2 : 1;
+  }
+  md << "\n|";
+  for (std::size_t i = 0; i < columns; ++i) md << "---|";
   md << "\n";
 
   toml::array points;
@@ -634,12 +724,15 @@ int sweep(const SweepOptions& so) {
     md << "| " << r.label << " | " << r.result.size.structure_nodes << " | " << r.result.size.fluid_particles << " | "
        << r.result.steps << " | " << fmt(r.result.wall_time_s) << " |";
     toml::table pt{{"label", r.label}, {"wall_time_s", r.result.wall_time_s}};
-    for (const auto& m : plan.metrics) {
-      if (m.run != "base") continue;
-      const auto e = evaluate(m, r, plan, o);
+    for (const auto* m : metrics) {
+      const auto e = evaluate_run(*m, r, refs);
       csv << "," << std::setprecision(10) << e.value;
       md << " " << fmt(e.value) << " |";
-      if (std::isfinite(e.value)) pt.insert(m.name, e.value);
+      if (is_relative_error(m->kind)) {
+        csv << "," << signed_error(e).value_or(std::nan(""));
+        md << " " << signed_error_text(e) << " |";
+      }
+      if (std::isfinite(e.value)) pt.insert(m->name, e.value);
     }
     csv << "\n";
     md << "\n";
@@ -647,16 +740,12 @@ int sweep(const SweepOptions& so) {
     csv.flush();
   }
   write_text(o.out_dir / "sweep.md", md.str());
-  toml::table pd{{"case", o.case_file.parent_path().filename().string()},
-                 {"sweep", toml::table{{"points", points}, {"metrics", [&] {
-                                                              toml::array a;
-                                                              for (const auto& n : metric_names) a.push_back(n);
-                                                              return a;
-                                                            }()},
-                                       {"file", (o.out_dir / "sweep_cost.png").string()}}}};
-  std::ostringstream pjs;
-  pjs << toml::json_formatter{pd} << "\n";
-  write_text(o.out_dir / "plot_data.json", pjs.str());
+  toml::array names;
+  for (const auto* m : metrics) names.push_back(m->name);
+  write_text(o.out_dir / "plot_data.json",
+             to_json(toml::table{{"case", o.case_file.parent_path().filename().string()},
+                                 {"sweep", toml::table{{"points", points}, {"metrics", names},
+                                                       {"file", (o.out_dir / "sweep_cost.png").string()}}}}));
   run_plots(o, o.out_dir / "plot_data.json");
   std::cout << md.str() << "\nsweep table: " << (o.out_dir / "sweep.csv").string() << ", "
             << (o.out_dir / "sweep.md").string() << "\nplot: " << (o.out_dir / "sweep_cost.png").string() << "\n";

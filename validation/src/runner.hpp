@@ -12,6 +12,9 @@ struct ValidateOptions {
   std::string tier = "ci";
   std::vector<std::string> overrides;
   std::filesystem::path out_dir;
+  // --from: re-evaluate the runs in this folder (one subfolder per run, as `validate` writes them,
+  // or a single run's folder, taken as the base run) instead of running them.
+  std::filesystem::path from_dir;
   std::filesystem::path reference_dir;  // empty: none given
   std::filesystem::path python = "/usr/bin/python3";
   std::filesystem::path plot_script;    // validation/plots/plot_validation.py
@@ -19,7 +22,9 @@ struct ValidateOptions {
   bool progress = true;
 };
 
-/// 0 when every gate passes, 1 when one fails. Bad input throws InputError before anything is written.
+/// 0 when every gate passes, 1 when one fails. Bad input throws InputError before anything is
+/// written: a case error, a reference curve that is missing or malformed, with --from a run folder
+/// whose parameters.toml differs from the run's parameters as resolved now (outside [validation]).
 int validate(const ValidateOptions& options);
 
 struct SweepOptions {

@@ -21,8 +21,9 @@ bool mentions(const std::vector<std::string>& lines, const std::string& what) {
 }  // namespace
 
 TEST(sceneWalls, ADisabledWallIsReadButNotBuilt) {
-  auto off = CaseFile::load(case_file, "ci", {});
-  auto on = CaseFile::load(case_file, "ci", {"walls.gate.enabled=true"});
+  // dam_break's second gate (constant speed) is off unless its variant turns it on
+  auto off = CaseFile::load(case_file, "ci", {"walls.gate.enabled=false"});
+  auto on = CaseFile::load(case_file, "ci", {"walls.gate.enabled=false", "walls.gate_constant_speed.enabled=true"});
   const auto s_off = build(*off), s_on = build(*on);
   for (auto* cf : {off.get(), on.get()}) {
     cf->root().skip("validation");  // read by validate, not by the scene
@@ -31,8 +32,8 @@ TEST(sceneWalls, ADisabledWallIsReadButNotBuilt) {
   EXPECT_EQ(s_off->size().fluid_particles, s_on->size().fluid_particles);
   // the gate [0.6, 0.63] x [0, 0.45] m at dp = 10 mm: a lattice of 3 x 45 particles
   EXPECT_EQ(s_on->size().boundary_particles - s_off->size().boundary_particles, 3 * 45);
-  EXPECT_FALSE(mentions(s_off->active_stages(), "wall motion 'gate'"));
-  EXPECT_TRUE(mentions(s_on->active_stages(), "wall motion 'gate'"));
+  EXPECT_FALSE(mentions(s_off->active_stages(), "wall motion 'gate"));
+  EXPECT_TRUE(mentions(s_on->active_stages(), "wall motion 'gate_constant_speed'"));
 }
 
 TEST(sceneWalls, UniformAccelerationEndsWhenTheGateHasTravelled) {
