@@ -5,4 +5,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$ROOT/scripts/setup.sh"
 cd "$BUILD"
+# ctest runs one test per core: one OpenMP thread each, so that two tests' threads never contend
+# for the same core (OpenMP barriers with a descheduled thread cost 10x; README "Measured").
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 ctest -L "unit|acceptance" --output-on-failure -j"$(nproc)" --timeout 1800
