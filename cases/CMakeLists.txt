@@ -5,7 +5,7 @@ set(MPSFEM_ACCEPTANCE_CASES cantilever still_water hydrostatic_plate antoci_gate
 # Tiers whose gates do not pass yet (README "Cases"): tests labelled "pending", run on purpose
 # with  ctest -L pending  and kept out of CI until they pass.
 set(MPSFEM_PENDING_CASES dam_break)
-set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break full.antoci_gate)
+set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break)
 
 foreach(case ${MPSFEM_ACCEPTANCE_CASES} ${MPSFEM_PENDING_CASES})
   foreach(tier ci full)
