@@ -146,7 +146,12 @@ Plan Plan::read(Section v) {
     cs.parameter = c->text("parameter");
     cs.linked = c->text_list("linked", std::vector<std::string>{});
     cs.values = c->literal_list("values");
-    cs.labels = c->text_list("labels", cs.values);
+    // Default labels: the values as written, without the TOML quotes ("5 mm", not "'5 mm'"): they
+    // name the run folders and the table rows.
+    std::vector<std::string> unquoted = cs.values;
+    for (auto& l : unquoted)
+      if (l.size() >= 2 && (l.front() == '\'' || l.front() == '"') && l.back() == l.front()) l = l.substr(1, l.size() - 2);
+    cs.labels = c->text_list("labels", unquoted);
     if (cs.labels.size() != cs.values.size()) c->fail("labels", "needs one label per value");
     cs.metrics = c->text_list("metrics");
     if (c->has("finest")) {
