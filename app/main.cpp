@@ -48,9 +48,10 @@ void print_stage_table(const scene::RunResult& r) {
 }
 
 int run_command(const std::string& case_arg, const std::string& out, const std::string& tier,
-                const std::vector<std::string>& sets) {
+                const std::vector<std::string>& sets, const fs::path& reference_dir) {
   const auto file = case_file_of(case_arg);
   auto cf = CaseFile::load(file, tier, sets);
+  cf->set_reference_dir(reference_dir);
   auto sim = scene::build(*cf);
   cf->root().skip("validation");
   cf->check_all_read();
@@ -86,6 +87,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "output directory (default out/<case>-run)");
   run->add_option("--tier", tier, "apply the overrides of [tiers.<tier>] (e.g. ci, full)");
   run->add_option("--set", sets, "override a value: key=value (dotted key, TOML value or \"5 mm\")");
+  run->add_option("--reference-dir", reference_dir,
+                  "directory of the public reference data, for motions read from it (default: $MPSFEM_REFERENCE_DIR)");
 
   auto* validate = app.add_subcommand("validate", "run a case with its variants, compute metrics, apply gates, plot");
   validate->add_option("case", case_arg, "case directory or case file")->required();
@@ -134,7 +137,7 @@ int main(int argc, char** argv) {
   install_interrupt_handler();
 
   try {
-    if (run->parsed()) return run_command(case_arg, out, tier, sets);
+    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir));
 
     validation::ValidateOptions vo;
     vo.case_file = case_file_of(case_arg);

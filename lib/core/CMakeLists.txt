@@ -2,6 +2,7 @@ add_library(mpsfem_core STATIC
   units.cpp
   case_file.cpp
   time_series.cpp
+  curve_file.cpp
   progress.cpp
   peak_memory.cpp
   interrupt.cpp)

@@ -393,6 +393,15 @@ std::filesystem::path Section::existing_file(const std::string& key) {
   return p;
 }
 
+std::filesystem::path Section::reference_file(const std::string& key) {
+  const std::string rel = text(key);
+  if (file_.reference_dir().empty())
+    fail(key, "'" + rel + "' is in the reference data: pass --reference-dir or set MPSFEM_REFERENCE_DIR");
+  const auto p = file_.reference_dir() / rel;
+  if (!std::filesystem::exists(p)) fail(key, "reference file not found: " + p.string());
+  return p;
+}
+
 Section Section::section(const std::string& key) {
   const auto& n = require(key);
   if (!n.is_table()) fail(key, "wrong type: expected a table [" + full(key) + "]");

@@ -67,6 +67,9 @@ public:
   std::vector<std::string> literal_list(const std::string& key);
   /// A path relative to the case directory; must exist.
   std::filesystem::path existing_file(const std::string& key);
+  /// A path relative to the reference-data directory (CaseFile::set_reference_dir: the public
+  /// curves are read from there, never copied into the repository); must exist.
+  std::filesystem::path reference_file(const std::string& key);
 
   Section section(const std::string& key);                 // required sub-table
   std::optional<Section> optional_section(const std::string& key);
@@ -102,6 +105,9 @@ public:
   const std::filesystem::path& file() const { return file_; }
   std::filesystem::path directory() const { return file_.parent_path(); }
   const std::string& tier() const { return tier_; }
+  /// Where Section::reference_file looks (--reference-dir or $MPSFEM_REFERENCE_DIR); empty: none.
+  void set_reference_dir(std::filesystem::path dir) { reference_dir_ = std::move(dir); }
+  const std::filesystem::path& reference_dir() const { return reference_dir_; }
   std::vector<std::string> tiers() const { return tiers_; }
 
   /// Every key in the file must have been read; otherwise InputError naming the first stray one.
@@ -123,6 +129,7 @@ private:
   void check_table(const toml::table& t, const std::string& prefix) const;
 
   std::filesystem::path file_;
+  std::filesystem::path reference_dir_;
   std::string tier_;
   std::vector<std::string> tiers_;
   toml::table tree_;

@@ -37,6 +37,23 @@ void PolynomialTranslation<dim>::state(double t, const Vec<dim>& x_ref, Vec<dim>
 }
 
 template <int dim>
+TabulatedTranslation<dim>::TabulatedTranslation(TimeSeries d, Vec<dim> direction)
+    : d_(std::move(d)), dir_(direction.normalized()) {}
+
+template <int dim> double TabulatedTranslation<dim>::speed(double t) const {
+  const auto& ts = d_.t;
+  if (ts.size() < 2 || t < ts.front() || t >= ts.back()) return 0.0;
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
+  return (d_.y[i] - d_.y[i - 1]) / (ts[i] - ts[i - 1]);
+}
+
+template <int dim>
+void TabulatedTranslation<dim>::state(double t, const Vec<dim>& x_ref, Vec<dim>& x, Vec<dim>& v) const {
+  x = x_ref + displacement(t) * dir_;
+  v = speed(t) * dir_;
+}
+
+template <int dim>
 SinusoidalRotation<dim>::SinusoidalRotation(double theta0, double omega, Vec<dim> centre, Vec<3> axis)
     : theta0_(theta0), omega_(omega), centre_(centre), axis_(axis.normalized()) {}
 
@@ -58,6 +75,8 @@ void SinusoidalRotation<dim>::state(double t, const Vec<dim>& x_ref, Vec<dim>& x
 
 template class PolynomialTranslation<2>;
 template class PolynomialTranslation<3>;
+template class TabulatedTranslation<2>;
+template class TabulatedTranslation<3>;
 template class SinusoidalRotation<2>;
 template class SinusoidalRotation<3>;
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/time_series.hpp"
 #include "core/vec.hpp"
 
 namespace mpsfem::mps {
@@ -30,6 +31,21 @@ private:
   std::vector<double> c_;
   Vec<dim> dir_;
   double t0_, t1_;
+};
+
+/// Translation along `direction` by a tabulated d(t), piecewise linear between the samples and held
+/// at its first and last values outside them (a measured gate lift). The velocity is the slope of
+/// the segment holding t (0 outside the table).
+template <int dim> class TabulatedTranslation : public Motion<dim> {
+public:
+  TabulatedTranslation(TimeSeries d, Vec<dim> direction);
+  void state(double t, const Vec<dim>& x_ref, Vec<dim>& x, Vec<dim>& v) const override;
+  double displacement(double t) const { return d_.at(t); }  // [m]
+  double speed(double t) const;                             // [m/s]
+
+private:
+  TimeSeries d_;
+  Vec<dim> dir_;
 };
 
 /// Rotation theta(t) = theta0 sin(omega t) [rad] about `centre` (and, in 3D, the unit `axis`;

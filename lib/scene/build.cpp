@@ -44,12 +44,18 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
   if (!probes) return out;
   for (const auto& name : probes->table_keys()) {
     auto p = probes->section(name);
+    // enabled = false keeps a probe in the case file for a variant whose scene lacks its target.
+    if (!p.flag("enabled", true)) {
+      probes->skip(name);
+      continue;
+    }
     const std::string kind = p.text("kind", {}, {"structure_displacement", "water_level", "pressure",
                                                  "fluid_kinetic_energy", "fluid_max_speed", "surface_particles_below",
                                                  "interface_force", "interface_force_ratio", "coupling_iterations",
                                                  "coupling_residual", "coupling_unconverged_steps",
-                                                 "coupling_halved_steps"});
-    if (kind == "interface_force" || kind == "interface_force_ratio" || kind == "coupling_iterations" ||
+                                                 "coupling_halved_steps", "structure_energy", "wall_displacement",
+                                                 "interface_pressure_force"});
+    if (kind == "interface_force" || kind == "interface_force_ratio" || kind == "interface_pressure_force" || kind == "coupling_iterations" ||
         kind == "coupling_residual" || kind == "coupling_unconverged_steps" || kind == "coupling_halved_steps") {
       // The total nodal force of an interface (force audit), or its magnitude over a reference load (FIE).
       const std::string cname = p.text("coupling");
@@ -68,6 +74,11 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
       } else if (kind == "interface_force") {
         const int comp = component_index(p, dim);
         out.push_back({name, dim == 2 ? "N/m" : "N", [c, comp] { return c->audit.nodal_total[comp]; }});
+      } else if (kind == "interface_pressure_force") {
+        // The force the interface particles' pressures exert, sum_j p_j l0_j d_j: what the nodal
+        // forces must add up to (the force audit of a moving load).
+        const int comp = component_index(p, dim);
+        out.push_back({name, dim == 2 ? "N/m" : "N", [c, comp] { return c->audit.pressure_integral[comp]; }});
       } else {
         // The reference load: a stated value, or the weight of a fluid block (rho |g| times its
         // area in 2D, per unit depth, or its volume in 3D), which the interface must carry when
@@ -102,6 +113,14 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
     for (auto& c : structures)
       if (c.name == sname) s = c.model.get();
     if (!s) p.fail("structure", "no structure named '" + sname + "'");
+    if (kind == "structure_energy") {  // strain, kinetic or their sum [J, per unit depth in 2D]
+      const std::string part = p.text("part", {}, {"strain", "kinetic", "total"});
+      const std::string unit = dim == 2 ? "J/m" : "J";
+      if (part == "strain") out.push_back({name, unit, [s] { return s->strain_energy(); }});
+      else if (part == "kinetic") out.push_back({name, unit, [s] { return s->kinetic_energy(); }});
+      else out.push_back({name, unit, [s] { return s->strain_energy() + s->kinetic_energy(); }});
+      continue;
+    }
     const auto xs = p.quantities("point", "m", dim);
     Vec<dim> X;
     for (int d = 0; d < dim; ++d) X[d] = xs[d];

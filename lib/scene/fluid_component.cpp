@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/curve_file.hpp"
 #include "mps/amg_solver.hpp"
 #include "mps/wall_motion.hpp"
 
@@ -40,7 +41,7 @@ unsigned wetted_face_bits(Section& s, int dim) {
 
 template <int dim>
 std::shared_ptr<const mps::Motion<dim>> read_motion(Section m) {
-  const std::string kind = m.text("kind", {}, {"translation", "uniform_acceleration", "rotation"});
+  const std::string kind = m.text("kind", {}, {"translation", "uniform_acceleration", "table", "rotation"});
   // the unit vector of a translation's `direction`
   auto direction = [&m] {
     const Vec<dim> d = vec_of<dim>(m, "direction", "1");
@@ -56,6 +57,14 @@ std::shared_ptr<const mps::Motion<dim>> read_motion(Section m) {
     m.derived("t_end", t1, "s");
     return std::make_shared<mps::PolynomialTranslation<dim>>(std::vector<double>{0.0, 0.0, 0.5 * a},
                                                              direction(), 0.0, t1);
+  }
+  if (kind == "table") {
+    // d(t) piecewise linear through the rows (t [s], d [m]) of a file in the reference data (a
+    // measured motion: never copied into the repository), held at its ends.
+    const auto path = m.reference_file("file");
+    const TimeSeries d = read_curve(path.string(), 0, 1, 1.0, 1.0, "motion table");
+    m.derived("t_end", d.t.back(), "s");
+    return std::make_shared<mps::TabulatedTranslation<dim>>(d, direction());
   }
   if (kind == "translation") {
     // d(t) = max(0, sum_k c_k t^k) along `direction` for t in [t_start, t_end] (e.g. eq. 39).
@@ -186,9 +195,28 @@ template <int dim>
 std::optional<Probe> read_fluid_probe(Section p, const std::string& name, const std::string& kind,
                                       const mps::Fluid<dim>* fluid) {
   if (kind != "water_level" && kind != "pressure" && kind != "fluid_kinetic_energy" && kind != "fluid_max_speed" &&
-      kind != "surface_particles_below")
+      kind != "surface_particles_below" && kind != "wall_displacement")
     return std::nullopt;
   if (!fluid) p.fail("kind", "a " + kind + " probe needs a [fluid]");
+  if (kind == "wall_displacement") {
+    // A moving wall's displacement from rest (its prescribed motion at the fluid's time), e.g. a
+    // lifted gate's height (paper Fig. 24).
+    const std::string wall = p.text("wall");
+    int group = -1;
+    for (int k = 0; k < fluid->group_count(); ++k)
+      if (fluid->group(k).name == wall) group = k;
+    if (group < 0) p.fail("wall", "no enabled wall named '" + wall + "'");
+    if (!fluid->group(group).motion) p.fail("wall", "wall '" + wall + "' has no [walls." + wall + ".motion]");
+    const std::string c = p.text("component", {}, dim == 2 ? std::vector<std::string>{"x", "y"}
+                                                            : std::vector<std::string>{"x", "y", "z"});
+    const int comp = c == "x" ? 0 : c == "y" ? 1 : 2;
+    return Probe{name, "m", [fluid, group, comp] {
+                   const auto& g = fluid->group(group);
+                   Vec<dim> x, v;
+                   g.motion->state(fluid->time(), g.reference.front(), x, v);
+                   return x[comp] - g.reference.front()[comp];
+                 }};
+  }
   if (kind == "water_level") {
     const Vec<dim> base = vec_of<dim>(p, "point", "m");  // on the floor, below the gauge
     return Probe{name, "m", [fluid, base] { return fluid->water_level_at(base); }};

@@ -174,6 +174,16 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
       os << "]";
       throw NumericalError(os.str());
     }
+    // A dry interface (every interface particle's pressure exactly zero, e.g. a plate before the
+    // water reaches it) loads the structure with zero whatever the trial, so the structure's step
+    // is the fixed point: converged in one sub-iteration (the relative test below would spend 3 on
+    // the increment of a free vibration). The interface particles sit at the trial, within one
+    // step's motion of the structure, with no fluid near them; the next step moves them.
+    if (k == 1 && c.audit.pressure_magnitude == 0.0 && c.audit.nodal_total.norm() == 0.0) {
+      c.subiterations = 1;
+      c.subiteration_residual = 0.0;
+      return;
+    }
     // |r| relative to the step's displacement increment, not to |d|: on the gate |d| grows to
     // ~300 increments, and |r| <= 1e-3 |d| was met by the predictor alone (1 sub-iteration from
     // t = 0.03 s on) while the interface force alternated between 0 and 200 N/m (README).

@@ -55,11 +55,31 @@ def draw_sweep(sweep):
     plt.close(fig)
 
 
+def draw_snapshots(snap):
+    """[validation.snapshots.<name>]: plot_snapshots.py on the run's results.h5."""
+    import os
+
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import plot_snapshots
+
+    if not os.path.exists(snap["results"]):
+        print(f"snapshots {snap['name']} skipped: {snap['results']} not found", file=sys.stderr)
+        return
+    argv = [snap["results"], "--times", ",".join(str(t) for t in snap["times"]), "--out", snap["out"],
+            "--stress", snap["stress"]]
+    for key in ("xlim", "ylim"):
+        if key in snap:
+            argv += [f"--{key}={snap[key][0]},{snap[key][1]}"]
+    plot_snapshots.main(argv)
+
+
 def main(path):
     with open(path) as f:
         data = json.load(f)
     for fig_spec in data.get("figures", []):
         draw_figure(fig_spec)
+    for snap in data.get("snapshots", []):
+        draw_snapshots(snap)
     if "sweep" in data:
         draw_sweep(data["sweep"])
 

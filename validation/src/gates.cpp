@@ -83,6 +83,12 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
     if (!std::isfinite(res.value)) res.missing = "no sample of the probe in the window lies inside both curves' spans";
   } else if (m.kind == "peak_over_reference_peak") {
     res.value = peak(d) / peak(ref_window);
+  } else if (m.kind == "first_crossing_time") {
+    if (const auto t = first_crossing(d, m.threshold)) res.value = *t;
+    else res.missing = "the probe never exceeds the threshold";
+  } else if (m.kind == "tail_growth") {
+    res.value = tail_growth(d, m.tail_fraction);
+    if (!std::isfinite(res.value)) res.missing = "the earlier part's mean is zero or has no sample";
   } else if (m.kind == "count_per_step") {
     if (steps > 0) res.value = res.measured = d.y.back() / static_cast<double>(steps);
     else res.missing = "the run's step count is unknown";

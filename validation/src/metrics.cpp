@@ -114,6 +114,14 @@ double tail_std(const TimeSeries& s, double fraction) {
   return std::sqrt(sum / static_cast<double>(y.size()));
 }
 
+double tail_growth(const TimeSeries& s, double fraction) {
+  if (s.size() < 2) return std::nan("");
+  const double t1 = s.t.back(), w = fraction * (t1 - s.t.front());
+  const auto late = s.window(t1 - w, t1).y, early = s.window(t1 - 2.0 * w, t1 - w).y;
+  if (late.empty() || early.empty() || mean(early) == 0.0) return std::nan("");
+  return mean(late) / mean(early);
+}
+
 std::optional<double> first_crossing(const TimeSeries& s, double level) {
   if (s.empty()) return std::nullopt;
   if (s.y.front() > level) return s.t.front();

@@ -37,6 +37,10 @@ double tail_mean(const TimeSeries& s, double fraction);
 double tail_std(const TimeSeries& s, double fraction);
 
 /// First time s exceeds `level` (linear interpolation); nullopt if never.
+/// Mean over the last `fraction` of the series' span over the mean over the equally long part just
+/// before it (fraction <= 0.5); NaN when that part is empty or its mean is zero.
+double tail_growth(const TimeSeries& s, double fraction);
+
 std::optional<double> first_crossing(const TimeSeries& s, double level);
 
 /// Trapezoidal integral of s over its samples.

@@ -37,6 +37,11 @@ std::string MetricSpec::definition() const {
            reference + "' (lower) and '" + reference_upper + "' (upper), interpolated at the sample times";
   if (kind == "count_per_step")
     return "final value of the counter '" + probe + "' / the run's steps (e.g. halved or accepted-unconverged steps)";
+  if (kind == "first_crossing_time")
+    return "first time [s] '" + probe + "' exceeds " + std::to_string(threshold) + " (linear between samples)";
+  if (kind == "tail_growth")
+    return "mean of '" + probe + "' over the last " + std::to_string(tail_fraction) +
+           " of the window / its mean over the equally long part just before (1: no growth)";
   if (kind == "peak_over_reference_peak")
     return "max of '" + probe + "' over the window / max of the reference curve over the same window";
   return kind;
@@ -47,7 +52,7 @@ const std::vector<std::string>& metric_kinds() {
       "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
       "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_over_reference", "range",
       "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
-      "peak_over_reference_peak", "count_per_step"};
+      "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth"};
   return kinds;
 }
 
@@ -73,7 +78,7 @@ Plan Plan::read(Section v) {
       auto s = refs->section(name);
       ReferenceSpec r;
       r.name = name;
-      r.kind = s.text("kind", {}, {"analytical", "curve", "value"});
+      r.kind = s.text("kind", {}, {"analytical", "curve", "value", "probe"});
       r.source = s.text("source", std::string());
       if (r.kind == "analytical") {
         r.solution = s.text("solution");
@@ -87,6 +92,15 @@ Plan Plan::read(Section v) {
         r.value_scale = s.quantity("value_scale", "1", 1.0);
         r.style = s.text("style", std::string(), {"", "points", "line"});
         r.zero_at_start = s.flag("zero_at_start", false);
+        // A file holding several curves: the rows whose select_column equals select_value.
+        if (s.has("select_column") != s.has("select_value"))
+          s.fail(s.has("select_column") ? "select_value" : "select_column", "select_column and select_value go together");
+        if (s.has("select_column")) {
+          r.select_column = static_cast<int>(s.integer("select_column", {}, Range::non_negative()));
+          r.select_value = s.quantity("select_value", "1");
+        }
+      } else if (r.kind == "probe") {
+        r.probe = s.text("probe");
       } else {
         const std::string unit = s.text("unit", std::string("1"));
         r.value = s.quantity("value", unit);
@@ -97,19 +111,27 @@ Plan Plan::read(Section v) {
   if (auto ms = v.optional_section("metrics")) {
     for (const auto& name : ms->table_keys()) {
       auto s = ms->section(name);
+      // enabled = false: a metric that does not apply at a tier (e.g. a window past its end).
+      if (!s.flag("enabled", true)) {
+        ms->skip(name);
+        continue;
+      }
       MetricSpec m;
       m.name = name;
       m.kind = s.text("kind", {}, metric_kinds());
       m.probe = s.text("probe");
       const bool needs_reference =
           m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "range" && m.kind != "peak_time" &&
-          m.kind != "count_per_step";
+          m.kind != "count_per_step" && m.kind != "first_crossing_time" && m.kind != "tail_growth";
       m.reference = s.text("reference", needs_reference ? std::nullopt : std::optional<std::string>(""));
       if (m.kind == "band_fraction") m.reference_upper = s.text("reference_upper");
       m.t_start = s.quantity("t_start", "s", 0.0, Range::non_negative());
       m.t_end = s.quantity("t_end", "s", 1e300, Range::positive());
-      if (m.kind == "arrival_time_error") m.threshold = s.quantity("threshold", "1");
+      if (m.kind == "arrival_time_error" || m.kind == "first_crossing_time") m.threshold = s.quantity("threshold", "1");
+      if (m.kind == "tail_growth" && s.has("tail_fraction") && s.quantity("tail_fraction", "1") > 0.5)
+        s.fail("tail_fraction", "tail_growth compares the last part with the part before it: at most 0.5");
       m.run = s.text("run", std::string("base"));
+      m.minus_run = s.text("minus_run", std::string());
       m.tail_fraction = s.quantity("tail_fraction", "1", 0.2, Range{0.0, 1.0, false, true});
       if (s.has("limit")) m.limit = s.quantity("limit", "1");
       if (s.has("range")) {
@@ -137,7 +159,7 @@ Plan Plan::read(Section v) {
     c->fail("slack", "replaced by relative_slack (dimensionless): the gate now passes when every next finer value "
                      "q_{i+1} <= q_i * (1 + relative_slack); rename the key and give a relative tolerance");
   if (c && !c->flag("enabled", true)) {
-    c->skip("parameter"), c->skip("linked"), c->skip("values"), c->skip("labels"), c->skip("metrics"), c->skip("finest"),
+    c->skip("parameter"), c->skip("linked"), c->skip("linked_values"), c->skip("values"), c->skip("labels"), c->skip("metrics"), c->skip("finest"),
         c->skip("finest_label"), c->skip("relative_slack"), c->skip("absolute_slack"), c->skip("why");
     c.reset();
   }
@@ -153,7 +175,16 @@ Plan Plan::read(Section v) {
       if (l.size() >= 2 && (l.front() == '\'' || l.front() == '"') && l.back() == l.front()) l = l.substr(1, l.size() - 2);
     cs.labels = c->text_list("labels", unquoted);
     if (cs.labels.size() != cs.values.size()) c->fail("labels", "needs one label per value");
+    if (auto lv = c->optional_section("linked_values"))
+      for (const auto& k : lv->value_keys()) {
+        if (std::find(cs.linked.begin(), cs.linked.end(), k) == cs.linked.end())
+          lv->fail(k, "not one of the linked keys");
+        cs.linked_values[k] = lv->literal_list(k);
+        if (cs.linked_values[k].size() != cs.values.size()) lv->fail(k, "needs one value per convergence value");
+      }
     cs.metrics = c->text_list("metrics");
+    if (c->has("finest") && !cs.linked_values.empty())
+      c->fail("finest", "a finest value with linked_values is not supported: give the finest run as the last value");
     if (c->has("finest")) {
       cs.finest = c->literal_list("finest").front();
       cs.finest_label = c->text("finest_label", cs.finest);
@@ -190,6 +221,11 @@ Plan Plan::read(Section v) {
     bool ok = m.run == "base";
     for (const auto& var : plan.variants) ok = ok || var.name == m.run;
     if (!ok) v.section("metrics").section(m.name).fail("run", "no variant named '" + m.run + "'");
+    if (m.minus_run.empty()) continue;
+    ok = m.minus_run == "base";
+    for (const auto& var : plan.variants) ok = ok || var.name == m.minus_run;
+    if (!ok || m.minus_run == m.run)
+      v.section("metrics").section(m.name).fail("minus_run", ok ? "must differ from run" : "no variant named '" + m.minus_run + "'");
   }
   if (auto fs = v.optional_section("figures")) {
     for (const auto& name : fs->table_keys()) {
@@ -206,6 +242,23 @@ Plan Plan::read(Section v) {
       for (const auto& r : f.references)
         if (!plan.reference(r)) s.fail("references", "no reference named '" + r + "'");
       plan.figures.push_back(f);
+    }
+  }
+  if (auto ss = v.optional_section("snapshots")) {
+    for (const auto& name : ss->table_keys()) {
+      auto s = ss->section(name);
+      SnapshotSpec sn;
+      sn.name = name;
+      sn.title = s.text("title", std::string());
+      sn.run = s.text("run", std::string("base"));
+      sn.times = s.quantity_list("times", "s", Range::non_negative());
+      if (s.has("xlim")) sn.xlim = s.quantities("xlim", "m", 2);
+      if (s.has("ylim")) sn.ylim = s.quantities("ylim", "m", 2);
+      sn.stress = s.text("stress", std::string("von_mises"), {"von_mises", "sxx", "syy", "sxy"});
+      bool ok = sn.run == "base";
+      for (const auto& var : plan.variants) ok = ok || var.name == sn.run;
+      if (!ok) s.fail("run", "no variant named '" + sn.run + "'");
+      plan.snapshots.push_back(sn);
     }
   }
   return plan;

@@ -13,7 +13,8 @@ namespace mpsfem::validation {
 
 struct ReferenceSpec {
   std::string name;
-  std::string kind;       // "analytical" | "curve" | "value"
+  std::string kind;       // "analytical" | "curve" | "value" | "probe"
+  std::string probe;      // probe: another probe of the same run (e.g. what a force must add up to)
   std::string solution;   // analytical: solution name
   std::string target;     // analytical: the [structure.<name>] or [fluid.blocks.<name>] it is of
   std::string block;      // analytical: a fluid block it also needs (e.g. the water on a plate)
@@ -24,6 +25,8 @@ struct ReferenceSpec {
   std::string source;     // citation, for reports
   std::string style;      // curve: "points" | "line" in figures; empty: points below 30 samples
   bool zero_at_start = false;  // curve: subtract the first row's value (a digitization's offset)
+  int select_column = -1;      // curve: only the rows whose value in this column ...
+  double select_value = 0.0;   // ... equals this (several curves in one file); -1: every row
 };
 
 struct MetricSpec {
@@ -33,11 +36,12 @@ struct MetricSpec {
   std::string reference;
   std::string reference_upper;  // band_fraction: the upper curve (`reference` is the lower one)
   std::string run = "base";  // "base" or a variant name
+  std::string minus_run;     // if set: the value on `run` minus the same metric on this run (a shift)
   std::optional<double> limit;                 // pass when value <= limit
   std::optional<std::pair<double, double>> range;  // pass when value within [lo, hi]
   double tail_fraction = 0.2;
   double t_start = 0.0, t_end = 1e300;  // the probe's samples used (all by default) [s]
-  double threshold = 0.0;               // arrival_time_error: level of first arrival (probe unit)
+  double threshold = 0.0;               // arrival_time_error, first_crossing_time: level (probe unit)
   std::string why;  // where the tolerance comes from
   std::string definition() const;
 };
@@ -52,6 +56,9 @@ bool is_time_error(const std::string& kind);
 struct ConvergenceSpec {
   std::string parameter;                // dotted key varied, coarse to fine
   std::vector<std::string> linked;      // further keys that take the same value (e.g. L = dp)
+  // [validation.convergence.linked_values]: a linked key's own value at each step (e.g. L = 2 dp),
+  // TOML text, one per value; linked keys not listed take the varied value itself.
+  std::map<std::string, std::vector<std::string>> linked_values;
   std::vector<std::string> values;      // TOML text of each value, e.g. "\"6 mm\""
   std::vector<std::string> labels;      // for tables and legends
   std::vector<std::string> metrics;     // which metrics must not grow as the parameter is refined
@@ -75,6 +82,14 @@ struct VariantSpec {
   bool model_uncertainty = false;
 };
 
+/// Snapshots of one run (particles by pressure, structures by stress) at chosen times, rendered by
+/// validation/plots/plot_snapshots.py from the run's results.h5.
+struct SnapshotSpec {
+  std::string name, title, run = "base", stress = "von_mises";
+  std::vector<double> times;            // [s]; the nearest stored output is drawn
+  std::vector<double> xlim, ylim;       // [m], empty: the whole scene
+};
+
 struct FigureSpec {
   std::string name, title, probe, x_label, y_label;
   std::vector<std::string> runs;        // "base", "convergence", variant names
@@ -88,6 +103,7 @@ struct Plan {
   std::optional<ConvergenceSpec> convergence;
   std::vector<VariantSpec> variants;
   std::vector<FigureSpec> figures;
+  std::vector<SnapshotSpec> snapshots;
 
   static Plan read(Section validation);
   const ReferenceSpec* reference(const std::string& name) const;

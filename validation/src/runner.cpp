@@ -52,6 +52,7 @@ Run prepare(const ValidateOptions& o, const std::vector<std::string>& extra, std
   auto overrides = o.overrides;
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   r.file = CaseFile::load(o.case_file, o.tier, overrides);
+  r.file->set_reference_dir(o.reference_dir);
   r.sim = scene::build(*r.file);
   auto root = r.file->root();
   if (plan)
@@ -169,16 +170,24 @@ public:
 
   void check(const std::set<std::string>& names) {
     for (const auto& n : names)
-      if (plan_.reference(n)->kind != "analytical") load_curve_or_value(n);
+      if (plan_.reference(n)->kind != "analytical" && plan_.reference(n)->kind != "probe") load_curve_or_value(n);
   }
 
   const Reference& get(const std::string& name, const std::string& probe, const Run& run) {
     static const Reference none;
     if (name.empty()) return none;
     const auto& spec = *plan_.reference(name);
-    if (spec.kind != "analytical") return load_curve_or_value(name);
+    if (spec.kind != "analytical" && spec.kind != "probe") return load_curve_or_value(name);
     const std::string key = name + "\n" + probe + "\n" + run.name;
     if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    if (spec.kind == "probe") {  // another probe of the same run
+      Reference ref;
+      const auto it = run.result.probes.find(spec.probe);
+      if (it == run.result.probes.end()) ref.missing = "no probe named '" + spec.probe + "' in run " + run.name;
+      else ref.curve = it->second;
+      ref.description = "probe '" + spec.probe + "' of the same run" + (spec.source.empty() ? "" : " (" + spec.source + ")");
+      return cache_[key] = ref;
+    }
     auto a = spec.solution == "static_structure"
                  ? static_structure(*run.file, spec.target, spec.block, probe, run.sim->end_time())
                  : analytical_solution(spec.solution, spec.target, spec.block, probe, run.file->resolved(),
@@ -228,10 +237,35 @@ std::set<std::string> used_references(const Plan& plan, bool base_only, bool fig
   return names;
 }
 
-MetricResult evaluate_run(const MetricSpec& m, const Run& r, References& refs) {
+MetricResult evaluate_one(const MetricSpec& m, const Run& r, References& refs) {
   const auto it = r.result.probes.find(m.probe);
   return evaluate(m, it == r.result.probes.end() ? nullptr : &it->second, refs.get(m.reference, m.probe, r), r.status(),
                   refs.get(m.reference_upper, m.probe, r));
+}
+
+// The metric on its run; with minus_run, minus the same metric on that run (e.g. how much earlier
+// the impact comes without the gate). The gate, if any, is then re-applied to the difference.
+MetricResult evaluate_run(const MetricSpec& m, const Run& r, References& refs, const std::vector<Run>& runs) {
+  MetricResult res = evaluate_one(m, r, refs);
+  if (m.minus_run.empty()) return res;
+  const Run* other = nullptr;
+  for (const auto& o : runs)
+    if (o.name == m.minus_run) other = &o;
+  res.definition += " on run '" + m.run + "' minus the same on run '" + m.minus_run + "'";
+  if (!other) {
+    res.missing = "no run named '" + m.minus_run + "'";
+    res.pass = false;
+    return res;
+  }
+  const MetricResult b = evaluate_one(m, *other, refs);
+  if (!b.missing.empty() && res.missing.empty()) res.missing = "run " + m.minus_run + ": " + b.missing;
+  res.value -= b.value;
+  res.measured = res.value;
+  res.reference_value = std::nan("");
+  if (!res.missing.empty()) res.pass = false;
+  else if (m.limit) res.pass = std::abs(res.value) <= *m.limit;
+  else if (m.range) res.pass = res.value >= m.range->first && res.value <= m.range->second;
+  return res;
 }
 
 // A run's count (steps, nodes): n/a when --from found no summary.
@@ -387,8 +421,8 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, const std:
   for (const auto& name : c.metrics)
     for (const auto& m : plan.metrics)
       if (m.name == name) {
-        for (const Run* r : study) per_metric[name].push_back(evaluate_run(m, *r, refs));
-        if (finest) finest_results[name] = evaluate_run(m, *finest, refs);
+        for (const Run* r : study) per_metric[name].push_back(evaluate_one(m, *r, refs));
+        if (finest) finest_results[name] = evaluate_one(m, *finest, refs);
       }
 
   // q of each study run: the change of the measured quantity vs the finest run, else the value.
@@ -521,14 +555,17 @@ int validate(const ValidateOptions& o) {
   if (plan.convergence) {
     const auto& c = *plan.convergence;
     const std::string key = c.parameter.substr(c.parameter.rfind('.') + 1);
-    // The varied key and its linked keys all take the same value.
-    auto overrides = [&c](const std::string& value) {
+    // The varied key and its linked keys take the same value, or a linked key its own (linked_values).
+    auto overrides = [&c](const std::string& value, std::optional<std::size_t> step = std::nullopt) {
       std::vector<std::string> out{c.parameter + "=" + value};
-      for (const auto& k : c.linked) out.push_back(k + "=" + value);
+      for (const auto& k : c.linked) {
+        const auto it = c.linked_values.find(k);
+        out.push_back(k + "=" + (step && it != c.linked_values.end() ? it->second[*step] : value));
+      }
       return out;
     };
     for (std::size_t i = 0; i < c.values.size(); ++i)
-      runs.push_back(prepare(o, overrides(c.values[i]), "convergence/" + c.labels[i], "convergence",
+      runs.push_back(prepare(o, overrides(c.values[i], i), "convergence/" + c.labels[i], "convergence",
                              key + " = " + c.labels[i], nullptr));
     if (!c.finest.empty())
       runs.push_back(prepare(o, overrides(c.finest), "convergence/finest " + c.finest_label,
@@ -563,7 +600,7 @@ int validate(const ValidateOptions& o) {
   std::vector<MetricResult> results;
   for (const auto& m : plan.metrics)
     for (const auto& r : runs)
-      if (r.name == m.run) results.push_back(evaluate_run(m, r, refs));
+      if (r.name == m.run) results.push_back(evaluate_run(m, r, refs, runs));
   toml::table convergence_json;
   std::string convergence_table;
   if (plan.convergence) {
@@ -580,7 +617,7 @@ int validate(const ValidateOptions& o) {
     if (m.run != "base" || (!m.limit && !m.range)) continue;
     for (const auto& name : readings)
       for (const auto& r : runs)
-        if (r.name == name) spread[m.name][name] = evaluate_run(m, r, refs);
+        if (r.name == name) spread[m.name][name] = evaluate_run(m, r, refs, runs);
   }
 
   bool all_pass = !results.empty();
@@ -619,7 +656,18 @@ int validate(const ValidateOptions& o) {
   // 5. Plots.
   toml::array figures;
   for (const auto& f : plan.figures) figures.push_back(figure_json(f, runs, plan, refs, o.out_dir));
-  write_text(o.out_dir / "plot_data.json", to_json(toml::table{{"case", doc["case"].value_or(std::string())}, {"figures", figures}}));
+  toml::array snapshots;
+  for (const auto& sn : plan.snapshots) {
+    toml::table t{{"name", sn.name}, {"title", sn.title}, {"stress", sn.stress},
+                  {"results", fs::absolute((from ? o.from_dir : o.out_dir) / sn.run / "results.h5").string()},
+                  {"out", fs::absolute(o.out_dir / (sn.name + ".png")).string()},
+                  {"times", to_array(sn.times)}};
+    if (!sn.xlim.empty()) t.insert("xlim", to_array(sn.xlim));
+    if (!sn.ylim.empty()) t.insert("ylim", to_array(sn.ylim));
+    snapshots.push_back(t);
+  }
+  write_text(o.out_dir / "plot_data.json", to_json(toml::table{{"case", doc["case"].value_or(std::string())},
+                                                               {"figures", figures}, {"snapshots", snapshots}}));
   run_plots(o, o.out_dir / "plot_data.json");
 
   // 6. Summary.
@@ -725,7 +773,7 @@ int sweep(const SweepOptions& so) {
        << r.result.steps << " | " << fmt(r.result.wall_time_s) << " |";
     toml::table pt{{"label", r.label}, {"wall_time_s", r.result.wall_time_s}};
     for (const auto* m : metrics) {
-      const auto e = evaluate_run(*m, r, refs);
+      const auto e = evaluate_one(*m, r, refs);
       csv << "," << std::setprecision(10) << e.value;
       md << " " << fmt(e.value) << " |";
       if (is_relative_error(m->kind)) {

@@ -228,3 +228,24 @@ TEST(ValidationGates, AWindowTheRunDoesNotReachIsNotMeasured) {
   m.t_end = 4.0;
   EXPECT_TRUE(evaluate(m, &hat, {}, {}).pass);
 }
+
+TEST(ValidationGates, FirstCrossingTimeAndTailGrowth) {
+  // first time the hat exceeds 1.5: linear between (1, 1) and (2, 2)
+  auto m = spec("first_crossing_time");
+  m.threshold = 1.5;
+  EXPECT_DOUBLE_EQ(evaluate(m, &hat, {}, {}).value, 1.5);
+  m.threshold = 5.0;
+  const auto never = evaluate(m, &hat, {}, {});
+  EXPECT_FALSE(never.pass);
+  EXPECT_EQ(never.missing, "the probe never exceeds the threshold");
+  // an energy that decays (1, 1, 0.5, 0.5) does not grow; one that doubles fails a limit of 1
+  const TimeSeries decaying{{0, 1, 2, 3, 4}, {1, 1, 1, 0.5, 0.5}}, growing{{0, 1, 2, 3, 4}, {1, 1, 1, 2, 2}};
+  auto g = spec("tail_growth", 1.0);
+  g.tail_fraction = 0.5;  // mean over [2, 4] against mean over [0, 2] (both ends included)
+  const auto d = evaluate(g, &decaying, {}, {});
+  EXPECT_DOUBLE_EQ(d.value, (1 + 0.5 + 0.5) / 3.0);
+  EXPECT_TRUE(d.pass);
+  const auto up = evaluate(g, &growing, {}, {});
+  EXPECT_DOUBLE_EQ(up.value, 5.0 / 3.0);
+  EXPECT_FALSE(up.pass);
+}

@@ -190,3 +190,63 @@ TEST(ValidationRunFolder, DifferingKeysLeaveOutTheSkippedTable) {
   EXPECT_EQ(differing_keys(a, a, "validation"), std::vector<std::string>{});
   EXPECT_EQ(differing_keys(toml::parse("v = 1"), toml::parse("v = 1.0"), "").size(), 1u);  // an integer is not a float
 }
+
+TEST(ValidationCurveFile, SelectsTheRowsOfOneCurveInAFileHoldingSeveral) {
+  // The layout of liao_2d/markers_h030_fig3.csv: marker id, time, value; times restart per marker.
+  const auto p = write("markers.csv", "marker,t_s,dx_m\n1,0.1,0.01\n1,0.2,0.03\n2,0.1,0.005\n2,0.2,0.02\n2,0.3,0.01\n");
+  const auto m2 = read_curve(p.string(), 1, 2, 1.0, 1.0, "reference file", 0, 2.0);
+  ASSERT_EQ(m2.size(), 3u);
+  EXPECT_DOUBLE_EQ(m2.t.front(), 0.1);
+  EXPECT_DOUBLE_EQ(m2.y[1], 0.02);
+  EXPECT_EQ(read_curve(p.string(), 1, 2, 1.0, 1.0, "reference file", 0, 1.0).size(), 2u);
+  // without the selection the second marker's times go back: rejected, naming the line
+  EXPECT_NE(input_error([&] { read_curve(p.string(), 1, 2, 1.0, 1.0); }).find("markers.csv:4: times must increase"),
+            std::string::npos);
+  EXPECT_NE(input_error([&] { read_curve(p.string(), 1, 2, 1.0, 1.0, "reference file", 0, 7.0); })
+                .find("holds no row whose column 0 equals 7"),
+            std::string::npos);
+  // the role of the file is named (a motion table read by the scene)
+  EXPECT_NE(input_error([&] { read_curve((p.parent_path() / "none.dat").string(), 0, 1, 1.0, 1.0, "motion table"); })
+                .find("motion table missing or unreadable"),
+            std::string::npos);
+}
+
+TEST(ValidationPlan, ShiftsBetweenRunsSnapshotsLinkedValuesAndDisabledMetrics) {
+  const std::string refs = "[validation.references.exp]\nkind = \"curve\"\nfile = \"m.csv\"\nselect_column = 0\nselect_value = 2\n"
+                           "time_column = 1\nvalue_column = 2\n";
+  const std::string shift = "[validation.metrics.s]\nkind = \"first_crossing_time\"\nprobe = \"f\"\nthreshold = 2.0\n"
+                            "run = \"v\"\nminus_run = \"base\"\nwhy = \"t\"\n";
+  const std::string variant = "[validation.variants.v]\nset = [\"a.b=1\"]\n";
+  const auto plan = plan_of(refs + shift + "[validation.metrics.off]\nenabled = false\nkind = \"nonsense\"\n" + variant +
+                            "[validation.snapshots.fig]\ntimes = [\"0.25 s\", 0.35]\nxlim = [\"0.3 m\", 0.8]\n");
+  ASSERT_EQ(plan.metrics.size(), 1u);  // the disabled one is not read at all
+  EXPECT_EQ(plan.metrics[0].minus_run, "base");
+  EXPECT_DOUBLE_EQ(plan.metrics[0].threshold, 2.0);
+  EXPECT_EQ(plan.reference("exp")->select_column, 0);
+  EXPECT_DOUBLE_EQ(plan.reference("exp")->select_value, 2.0);
+  ASSERT_EQ(plan.snapshots.size(), 1u);
+  EXPECT_EQ(plan.snapshots[0].times, (std::vector<double>{0.25, 0.35}));
+  EXPECT_EQ(plan.snapshots[0].xlim, (std::vector<double>{0.3, 0.8}));
+  EXPECT_TRUE(plan.snapshots[0].ylim.empty());
+  EXPECT_NE(input_error([&] { plan_of(refs + shift); }).find("no variant named 'v'"), std::string::npos);
+  EXPECT_NE(input_error([&] {
+              plan_of(refs + "[validation.metrics.s]\nkind = \"peak_time\"\nprobe = \"f\"\nminus_run = \"w\"\nwhy = \"t\"\n" + variant);
+            }).find("minus_run': no variant named 'w'"),
+            std::string::npos);
+  EXPECT_NE(input_error([&] { plan_of("[validation.references.exp]\nkind = \"curve\"\nfile = \"m.csv\"\nselect_column = 0\n"); })
+                .find("select_value"),
+            std::string::npos);
+  EXPECT_NE(input_error([&] { plan_of(refs + variant + "[validation.snapshots.fig]\ntimes = [0.1]\nrun = \"w\"\n"); })
+                .find("no variant named 'w'"),
+            std::string::npos);
+  // linked_values: one per value, only for linked keys
+  const std::string conv = "[validation.metrics.p]\nkind = \"max\"\nprobe = \"x\"\nwhy = \"t\"\n"
+                           "[validation.convergence]\nparameter = \"f.dp\"\nlinked = [\"s.L\"]\nvalues = [\"2 mm\", \"1 mm\"]\n"
+                           "metrics = [\"p\"]\nrelative_slack = 0.1\nwhy = \"t\"\n";
+  const auto c = plan_of(conv + "linked_values = { \"s.L\" = [\"4 mm\", \"2 mm\"] }\n");
+  EXPECT_EQ(c.convergence->linked_values.at("s.L").size(), 2u);
+  EXPECT_NE(input_error([&] { plan_of(conv + "linked_values = { \"s.L\" = [\"4 mm\"] }\n"); }).find("one value per"),
+            std::string::npos);
+  EXPECT_NE(input_error([&] { plan_of(conv + "linked_values = { \"s.M\" = [\"4 mm\", \"2 mm\"] }\n"); }).find("not one of the linked"),
+            std::string::npos);
+}

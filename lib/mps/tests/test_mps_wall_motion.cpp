@@ -127,3 +127,30 @@ TEST(mps_WallMotion, ExternalDriverSetsStateAndReadsPressure) {
   EXPECT_GT(driven.left - driven.right, 0.1 * closed_tank) << "the left wall pushes into the water";
   EXPECT_LT(driven.left - driven.right, closed_tank) << "no more than the closed tank's jump";
 }
+
+TEST(mps_WallMotion, TabulatedLiftIsPiecewiseLinearAndHeldAtItsEnds) {
+  // a measured lift: (0, 0), (0.1, 0.2), (0.2, 0.6); the particles follow it through Fluid::step
+  const mpsfem::TimeSeries d{{0.0, 0.1, 0.2}, {0.0, 0.2, 0.6}};
+  const TabulatedTranslation<2> law(d, Vec2(0, 2));  // the direction is normalised
+  EXPECT_DOUBLE_EQ(law.displacement(0.05), 0.1);
+  EXPECT_DOUBLE_EQ(law.speed(0.05), 2.0);
+  EXPECT_DOUBLE_EQ(law.speed(0.15), 4.0);
+  EXPECT_DOUBLE_EQ(law.displacement(0.3), 0.6);  // held after the last row
+  EXPECT_EQ(law.speed(0.3), 0.0);
+  EXPECT_EQ(law.speed(-0.1), 0.0);
+  auto prm = test::still_water_parameters();
+  prm.dt_fixed = 1e-3;
+  Fluid<2> f(prm);
+  test::fill_still_water(f, 0.3, 0.1);
+  const int gate = f.add_solid_box(Vec2(0.4, 0.0), Vec2(0.43, 0.2), "gate");
+  f.set_motion(gate, std::make_shared<TabulatedTranslation<2>>(d, Vec2(0, 1)));
+  const auto& g = f.group(gate);
+  for (int s = 0; s < 20; ++s) {
+    f.step();
+    const double t = f.time();
+    for (std::size_t k = 0; k < g.count; ++k) {
+      ASSERT_NEAR(f.positions()[g.first + k][1], g.reference[k][1] + d.at(t), 1e-14);
+      ASSERT_NEAR(f.velocities()[g.first + k][1], 2.0, 1e-12);  // t <= 0.02 s: first segment
+    }
+  }
+}

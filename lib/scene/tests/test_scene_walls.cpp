@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "scene/simulation.hpp"
@@ -54,4 +56,41 @@ TEST(sceneWalls, UniformAccelerationNeedsAPositiveTravel) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("walls.gate.motion.travel"), std::string::npos) << e.what();
   }
+}
+
+// A measured motion (kind = "table") is read from the reference data, never from the repository:
+// liao_2d's gate_measured, with a small lift table in a reference directory of the test's own.
+TEST(sceneWalls, ATabulatedMotionIsReadFromTheReferenceDirectory) {
+  const std::string liao = "cases/liao_2d/case.toml";
+  const std::vector<std::string> measured = {"walls.gate.enabled=false", "walls.gate_measured.enabled=true",
+                                             "probes.gate_height.wall=\"gate_measured\"", "fluid.particle_spacing=\"4 mm\"",
+                                             "structure.plate.element_size=\"4 mm\""};
+  auto error_of = [&](const std::filesystem::path& dir) {
+    auto cf = CaseFile::load(liao, "ci", measured);
+    cf->set_reference_dir(dir);
+    try {
+      build(*cf);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // no reference directory: the key and the way to give one are named
+  const auto none = error_of({});
+  EXPECT_NE(none.find("walls.gate_measured.motion.file"), std::string::npos) << none;
+  EXPECT_NE(none.find("--reference-dir"), std::string::npos) << none;
+  const auto dir = std::filesystem::path(testing::TempDir()) / "mpsfem_table_motion";
+  std::filesystem::create_directories(dir / "liao_2d");
+  EXPECT_NE(error_of(dir).find("reference file not found"), std::string::npos);
+  // a malformed table names the file and the line
+  std::ofstream(dir / "liao_2d/gate_fig2.dat") << "# t_s lift_m\n0 0\n0.1 0.3\n0.05 0.4\n";
+  EXPECT_NE(error_of(dir).find("gate_fig2.dat:4: times must increase"), std::string::npos) << error_of(dir);
+  std::ofstream(dir / "liao_2d/gate_fig2.dat") << "# t_s lift_m\n0 0\n0.1 0.3\n0.125 0.6\n";
+  auto cf = CaseFile::load(liao, "ci", measured);
+  cf->set_reference_dir(dir);
+  const auto sim = build(*cf);
+  EXPECT_TRUE(mentions(sim->active_stages(), "wall motion 'gate_measured'"));
+  const auto* t_end = cf->resolved().at_path("walls.gate_measured.motion.t_end").as_floating_point();
+  ASSERT_NE(t_end, nullptr);
+  EXPECT_DOUBLE_EQ(t_end->get(), 0.125);  // the table's last row
 }
