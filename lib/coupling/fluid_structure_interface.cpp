@@ -23,7 +23,7 @@ int FluidStructureInterface<dim>::attach(mps::Fluid<dim>& fluid, const std::stri
   if (options_.thin_structure_filter) {
     const auto& prm = fluid.parameters();
     filter_ = std::make_shared<ThinStructureFilter<dim>>(*structure_, *particles_, fluid.group(fluid_group_).first,
-                                                         prm.re_laplacian * prm.dp);
+                                                         prm.re_laplacian * prm.dp, options_.clamp_extension);
     fluid.add_pair_filter(filter_);
   }
   return fluid_group_;

@@ -36,6 +36,9 @@ struct CouplingOptions {
   /// every pair that sees through the structure, and the particles of opposite faces stay apart
   /// (sets particles.separate_sides). false: the earlier behaviour, for comparison.
   bool thin_structure_filter = true;
+  /// The filter's clamp extension (thin_structure_filter.hpp): the support beyond a clamp does
+  /// not connect the structure's two sides. 2D.
+  bool clamp_extension = false;
 };
 
 template <int dim>

@@ -26,6 +26,11 @@ struct SubiterationOptions {
   /// Converged when |r| <= tolerance |H(x~) - x_n| (2-norms over all structure dofs; x_n: the
   /// state at the step's start, so the measure is relative to the step's increment).
   double tolerance = 1e-3;
+  /// Also converged when the residual's RMS per node |r| / sqrt(nodes) <= absolute_tolerance [m]
+  /// (0: off). For the steps where the structure barely moves (a plate resting at its turning
+  /// point), whose small increment makes the relative test ask for a residual below the fluid's
+  /// own step-to-step noise.
+  double absolute_tolerance = 0;
   int max_subiterations = 50;
   /// Relaxation of the first iteration (Aitken, and IQN-ILS before it has columns); Kuttler & Wall:
   /// 0.5 or less for strong added mass.

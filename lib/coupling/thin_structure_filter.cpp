@@ -35,7 +35,7 @@ template <int dim> double cross2(const Vec<dim>& a, const Vec<dim>& b) { return 
 
 template <int dim>
 ThinStructureFilter<dim>::ThinStructureFilter(const fem::Structure<dim>& s, const InterfaceParticles<dim>& ip,
-                                              std::size_t group_first, double r)
+                                              std::size_t group_first, double r, bool clamp_extension)
     : ip_(&ip), first_(group_first), r_(r) {
   if (!(r > 0)) throw InputError(s.mesh().source, "radius_laplacian", "thin-structure filter needs r_e,lap > 0");
   // Exterior faces = faces of exactly one element (keyed by their sorted corner nodes).
@@ -73,6 +73,61 @@ ThinStructureFilter<dim>::ThinStructureFilter(const fem::Structure<dim>& s, cons
     } else {
       facets_.push_back({{nodes[0], nodes[1], nodes[2]}, e});
       if (nodes.size() == 4) facets_.push_back({{nodes[0], nodes[2], nodes[3]}, e});
+    }
+  }
+  extension_begin_ = facets_.size();
+  if (clamp_extension) {
+    if constexpr (dim == 3) {
+      throw InputError(mesh.source, "clamp_extension", "the clamp extension of the thin-structure filter is 2D only");
+    } else {
+      // chains of clamped exterior segments (both nodes clamped), by shared nodes
+      std::map<int, std::vector<std::size_t>> at_node;
+      std::vector<std::size_t> clamped;
+      for (std::size_t f = 0; f < extension_begin_; ++f)
+        if (s.node_clamped(facets_[f].node[0]) && s.node_clamped(facets_[f].node[1])) {
+          clamped.push_back(f);
+          for (int k = 0; k < 2; ++k) at_node[facets_[f].node[k]].push_back(f);
+        }
+      std::map<std::size_t, int> chain_of;
+      int chains = 0;
+      for (std::size_t f : clamped) {
+        if (chain_of.count(f)) continue;
+        std::vector<std::size_t> stack{f};
+        chain_of[f] = chains;
+        while (!stack.empty()) {
+          const std::size_t g = stack.back();
+          stack.pop_back();
+          for (int k = 0; k < 2; ++k)
+            for (std::size_t h : at_node[facets_[g].node[k]])
+              if (!chain_of.count(h)) chain_of[h] = chains, stack.push_back(h);
+        }
+        ++chains;
+      }
+      for (int c = 0; c < chains; ++c) {
+        // the chain's ends (nodes of one of its segments only), its mean outward normal
+        std::map<int, int> degree;
+        Vec<2> n = Vec<2>::Zero();
+        for (const auto& [f, cc] : chain_of) {
+          if (cc != c) continue;
+          const Vec<2> a = mesh.nodes[facets_[f].node[0]], b = mesh.nodes[facets_[f].node[1]];
+          Vec<2> nf(b[1] - a[1], a[0] - b[0]);
+          Vec<2> centre = Vec<2>::Zero();
+          for (int node : mesh.element_nodes[facets_[f].element]) centre += mesh.nodes[node];
+          centre /= static_cast<double>(mesh.element_nodes[facets_[f].element].size());
+          if (nf.dot(a - centre) < 0) nf = -nf;
+          n += nf;  // length-weighted
+          for (int k = 0; k < 2; ++k) ++degree[facets_[f].node[k]];
+        }
+        std::vector<int> ends;
+        for (const auto& [node, deg] : degree)
+          if (deg == 1) ends.push_back(node);
+        if (ends.size() != 2 || !(n.norm() > 0)) continue;  // a closed clamp: nothing continues it
+        const Vec<2> m = 0.5 * (mesh.nodes[ends[0]] + mesh.nodes[ends[1]]);
+        extension_points_.push_back(m);
+        extension_points_.push_back(m + r_ * n.normalized());
+        const int i = static_cast<int>(mesh.nodes.size() + extension_points_.size()) - 2;
+        facets_.push_back({{i, i + 1}, -1});
+      }
     }
   }
   h_ = ip.dp();
@@ -138,8 +193,9 @@ template <int dim> void ThinStructureFilter<dim>::dilate_near_cells() {
 template <int dim> void ThinStructureFilter<dim>::update(const fem::Structure<dim>& s) {
   const auto& mesh = s.mesh();
   const Eigen::VectorXd& u = s.displacements();
-  x_.resize(mesh.nodes.size());
-  for (std::size_t k = 0; k < x_.size(); ++k) x_[k] = mesh.nodes[k] + u.template segment<dim>(dim * k);
+  x_.resize(mesh.nodes.size() + extension_points_.size());
+  for (std::size_t k = 0; k < mesh.nodes.size(); ++k) x_[k] = mesh.nodes[k] + u.template segment<dim>(dim * k);
+  std::copy(extension_points_.begin(), extension_points_.end(), x_.begin() + static_cast<long>(mesh.nodes.size()));
   ip_->normals(s, patch_normal_);
   Vec<dim> lo = Vec<dim>::Constant(INFINITY), hi = Vec<dim>::Constant(-INFINITY);
   for (std::size_t f = 0; f < facets_.size(); ++f) {
@@ -149,6 +205,11 @@ template <int dim> void ThinStructureFilter<dim>::update(const fem::Structure<di
     Vec<dim> n;
     if constexpr (dim == 2) n = Vec<2>(e_[f][0][1], -e_[f][0][0]).normalized();
     else n = e_[f][0].cross(e_[f][1]).normalized();
+    if (facets_[f].element < 0) {  // a clamp extension: no outside, its normal is not used
+      n_[f] = n;
+      for (int k = 0; k < dim; ++k) lo = lo.cwiseMin(x_[nd[k]]), hi = hi.cwiseMax(x_[nd[k]]);
+      continue;
+    }
     Vec<dim> c = Vec<dim>::Zero();  // outward: away from the element's centre
     const auto& conn = mesh.element_nodes[facets_[f].element];
     for (int node : conn) c += x_[node];
@@ -186,7 +247,7 @@ template <int dim> void ThinStructureFilter<dim>::update(const fem::Structure<di
 // split quadrilateral, a corner node) hits at least one of the facets there.
 template <int dim>
 typename ThinStructureFilter<dim>::Crossing ThinStructureFilter<dim>::first_crossing(const Vec<dim>& p, const Vec<dim>& q,
-                                                                                    bool any) const {
+                                                                                    bool any, bool extensions) const {
   constexpr double slack = 1e-9;
   Crossing best;
   const Vec<dim> d = q - p;
@@ -194,6 +255,7 @@ typename ThinStructureFilter<dim>::Crossing ThinStructureFilter<dim>::first_cros
   for_cells(p.cwiseMin(q), p.cwiseMax(q), [&](long c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1] && !done; ++k) {
       const std::uint32_t f = cell_facets_[k];
+      if (!extensions && f >= extension_begin_) continue;
       double t;
       if constexpr (dim == 2) {
         const Vec<2>& e = e_[f][0];
@@ -239,7 +301,7 @@ template <int dim>
 bool ThinStructureFilter<dim>::visible(const mps::Particles<dim>& p, std::size_t a, std::size_t b) const {
   if (a > b) std::swap(a, b);
   const bool oa = own(a), ob = own(b);
-  if (!oa && !ob) return first_crossing(p.position[a], p.position[b], true).facet < 0;
+  if (!oa && !ob) return first_crossing(p.position[a], p.position[b], true, true).facet < 0;
   auto view = [&](std::size_t i) {
     const auto& q = ip_->particles()[i - first_];
     return Vec<dim>(p.position[i] + (q.depth + 0.5 * ip_->dp()) * normal_of(i));
@@ -253,7 +315,7 @@ bool ThinStructureFilter<dim>::sees(const mps::Particles<dim>& p, const Vec<dim>
   if (own(j)) return reaches_side(x, p, j);
   const long cx = cell_of(x), cj = cell_of(p.position[j]);
   if (cx < 0 || cj < 0 || !near_cell_[cx] || !near_cell_[cj]) return true;  // as in apply: exact for |x - x_j| < r
-  return first_crossing(x, p.position[j], true).facet < 0;
+  return first_crossing(x, p.position[j], true, true).facet < 0;
 }
 
 // Each unordered pair near the barrier is evaluated once (from its lower index, in parallel), the

@@ -32,6 +32,15 @@
 // there are pairs whose segment clips a convex corner of the structure (e.g. at a clamped end:
 // fluid and the support's particles below the wetted face, ~11 pairs per corner in
 // hydrostatic_plate, ci tier: fie 0.9987 -> 0.9981, steady deflection error 2.85 -> 2.82 %).
+// Clamp extension (option, 2D): a structure clamped to a rigid wall (a plate on the floor, a gate
+// under its support) is continued by that wall's particles, which the rules above let see both of
+// its sides under the clamp: fluid on one side reaches the wall particles beyond the clamp and,
+// through them, the other side (liao_2d: the floor particles under the plate took 50 kPa when
+// water stood on both sides, and the first sub-iteration's load inverted the base element). With
+// clamp_extension, every chain of clamped exterior facets adds a static barrier segment from the
+// chain's midpoint outward along its mean outward normal, r_e,lap long: the support's particles
+// then see the fluid of their own half only. It enters the first rule only (pairs of which
+// neither particle is the structure's own).
 // Cost (lib/coupling/bench/thin_filter_gate: 5 mm x 79 mm gate, 14 k fluid particles, dp = 1 mm,
 // 1 thread, shared machine):
 // 6.5-7 ms/step, vs 29-30 ms for the neighbour search and ~300-360 ms for the whole step.
@@ -52,7 +61,8 @@ class ThinStructureFilter : public mps::PairFilter<dim> {
 public:
   /// ip: the structure's interface particles, which are the fluid's particles
   /// [group_first, group_first + ip.size()); r: the fluid's r_e,lap [m].
-  ThinStructureFilter(const fem::Structure<dim>& s, const InterfaceParticles<dim>& ip, std::size_t group_first, double r);
+  ThinStructureFilter(const fem::Structure<dim>& s, const InterfaceParticles<dim>& ip, std::size_t group_first, double r,
+                      bool clamp_extension = false);
 
   /// Barrier facets and patch normals from s's current state (call whenever s moved).
   void update(const fem::Structure<dim>& s);
@@ -63,6 +73,7 @@ public:
   /// The rule above for one pair at positions p.position (not restricted to pairs near the barrier).
   bool visible(const mps::Particles<dim>& p, std::size_t a, std::size_t b) const;
   std::size_t barrier_facets() const { return facets_.size(); }
+  std::size_t clamp_extensions() const { return facets_.size() - extension_begin_; }
 
 private:
   struct Facet {
@@ -77,7 +88,9 @@ private:
   std::size_t first_ = 0;
   double r_ = 0;
   std::vector<Facet> facets_;
-  std::vector<Vec<dim>> x_;                    // current node positions
+  std::vector<Vec<dim>> x_;                    // current node positions, then the extensions' fixed points
+  std::size_t extension_begin_ = 0;            // facets from here on are clamp extensions (element -1)
+  std::vector<Vec<dim>> extension_points_;     // their end points (x_ beyond the mesh nodes)
   std::vector<Vec<dim>> a_, n_;                // per facet: first vertex, outward unit normal
   std::vector<std::array<Vec<dim>, dim - 1>> e_;  // per facet: edges from the first vertex
   std::vector<Vec<dim>> patch_normal_;         // current n^S per patch
@@ -99,7 +112,7 @@ private:
   void dilate_near_cells();
   bool own(std::size_t i) const { return i >= first_ && i < first_ + ip_->size(); }
   Vec<dim> normal_of(std::size_t i) const { return patch_normal_[ip_->particles()[i - first_].patch]; }
-  Crossing first_crossing(const Vec<dim>& p, const Vec<dim>& q, bool any) const;
+  Crossing first_crossing(const Vec<dim>& p, const Vec<dim>& q, bool any, bool extensions = false) const;
   bool reaches_side(const Vec<dim>& v, const mps::Particles<dim>& p, std::size_t b) const;
 };
 

@@ -144,6 +144,12 @@ public:
 
   NodalStress nodal_stress() const;
   double kinetic_energy() const;  ///< v^T M v / 2 [J per thickness in 2D]
+  /// Every dof of the node is fixed (a clamp).
+  bool node_clamped(int node) const {
+    for (int d = 0; d < dim; ++d)
+      if (!fixed_[dim * node + d]) return false;
+    return true;
+  }
   double strain_energy() const;   ///< integral of W(E) over the reference volume
   /// Boundary facets of a (dim-1)-dimensional physical group; throws InputError if absent.
   const std::vector<BoundaryFacet>& boundary_facets(const std::string& group) const;

@@ -16,6 +16,7 @@ void read_subiteration(Section& c, const coupling::CouplingOptions& o, coupling:
   // what one step changes, far below the discretization error (epsilon ~ 20 % at ci), and above
   // the noise floor of the PPE (1e-8) and Newton (1e-8) tolerances.
   out.tolerance = c.quantity("subiteration_tolerance", "1", 1e-3, Range::open(0.0, 1.0));
+  out.absolute_tolerance = c.quantity("subiteration_absolute_tolerance", "m", 0.0, Range::non_negative());
   out.max_subiterations = static_cast<int>(c.integer("max_subiterations", 50, Range::closed(1, 1000)));
   // 0.5: Kuttler & Wall 2008's choice for strong added mass (the first step's update).
   out.omega0 = c.quantity("relaxation_omega0", "1", 0.5, Range::open(0.0, 1.0 + 1e-12));
@@ -57,6 +58,9 @@ CouplingComponent<dim> read_coupling(Section c, const std::string& name, std::ve
   o.unclamped_load = c.flag("unclamped_load", false);
   // Pairs that see through the structure are dropped (coupling/thin_structure_filter.hpp).
   o.thin_structure_filter = c.flag("thin_structure_filter", true);
+  o.clamp_extension = c.flag("clamp_extension", false);
+  if (o.clamp_extension && !o.thin_structure_filter)
+    c.fail("clamp_extension", "extends the thin-structure filter: needs thin_structure_filter = true");
   if (c.has("moment_centre")) {
     const auto m = c.quantities("moment_centre", "m", dim);
     for (int d = 0; d < dim; ++d) out.moment_centre[d] = m[d];

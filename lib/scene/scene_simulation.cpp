@@ -27,7 +27,9 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
          << ", omega0 = " << o.omega0;
       break;
   }
-  os << ", |r|/|d - d_n| <= " << o.tolerance << ", at most " << o.max_subiterations << " sub-iterations";
+  os << ", |r|/|d - d_n| <= " << o.tolerance;
+  if (o.absolute_tolerance > 0) os << " or RMS |r| per node <= " << o.absolute_tolerance << " m";
+  os << ", at most " << o.max_subiterations << " sub-iterations";
   if (o.accept_residual > 0) os << ", then accepted if |r|/|d - d_n| <= " << o.accept_residual;
   if (o.step_halvings > 0) os << ", a failed step retried as halves up to " << o.step_halvings << " times";
   os << ", trial velocity "
@@ -104,6 +106,10 @@ void SceneSimulation<dim>::advance_subiterated(double dt, int halvings) {
     if (halvings == 0) throw;
     restore_step_start();  // saved by subiterated_step; then the step as two halves
     ++c.halved_steps;
+    // What failed, for the first few halvings and then every 100th (a rising count is a failure
+    // of the scheme, not normal: the reason belongs in the log).
+    if (c.halved_steps <= 5 || c.halved_steps % 100 == 0)
+      std::cerr << "\nhalved step #" << c.halved_steps << " (dt = " << dt << " s): " << e.what() << "\n";
     const bool top = halvings == c.subiteration.step_halvings;
     try {
       advance_subiterated(0.5 * dt, halvings - 1);
@@ -191,7 +197,8 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     const double increment = (d - structure_n.u).norm();
     const double residual = (d - trial).norm() / std::max(increment, std::numeric_limits<double>::min());
     history.push_back(residual);
-    if (residual <= o.tolerance) {
+    const double rms = (d - trial).norm() / std::sqrt(static_cast<double>(s.num_nodes()));
+    if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) {
       c.subiterations = k;
       c.subiteration_residual = residual;
       return;
@@ -210,6 +217,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
       if (o.accept_residual > 0) os << " (nor to the accept_residual " << o.accept_residual << ")";
       os << "; |r|/|d - d_n| per sub-iteration:";
       for (double h : history) os << " " << h;
+      os << "; last |d - d_n| = " << increment << " m, RMS |r| per node " << rms << " m";
       throw NumericalError(os.str());
     }
     auto scope = timer_.scope(stage_subiteration_);
@@ -280,7 +288,14 @@ std::vector<std::string> SceneSimulation<dim>::active_stages() const {
     out.push_back("coupling '" + c.name + "': structure '" + structures_[c.structure].name + "', " +
                   std::to_string(c.interface->particles().wall_count()) + " wall + " +
                   std::to_string(c.interface->particles().ghost_count()) + " ghost interface particles, " +
-                  coupling::to_string(o.interpolation) + ", structure step every " + std::to_string(o.load_window) +
+                  coupling::to_string(o.interpolation) +
+                  (c.interface->filter() ? ", thin-structure filter" +
+                                               (c.interface->filter()->clamp_extensions() > 0
+                                                    ? " + " + std::to_string(c.interface->filter()->clamp_extensions()) +
+                                                          " clamp extension(s)"
+                                                    : std::string())
+                                         : std::string(", no thin-structure filter")) +
+                  ", structure step every " + std::to_string(o.load_window) +
                   " fluid step(s), " + coupling_scheme_text(c.subiteration));
   }
   if (couplings_.empty() && fluid_ && !structures_.empty()) out.push_back("coupling: none (no [coupling.<name>] table)");

@@ -370,3 +370,46 @@ TEST(couplingThin, ProbeOnTheDrySideReadsNoWetPressure) {
     }
   }
 }
+
+// The clamp extension: a plate clamped at its left end to a rigid wall, water above and below it.
+// The wall's particles beyond the clamp (x < 0) see both sides round the plate's corners (a pair
+// from a wall particle above the plate's mid-plane to water below it passes under the corner at
+// (0, 0)); through them the two sides would meet (liao_2d: the floor under its plate). With the
+// extension, no wall particle sees the water of the other half; each still sees its own half's.
+TEST(couplingThin, TheClampExtensionKeepsTheSupportsHalvesApart) {
+  const double dp = 0.002;
+  for (const bool extension : {false, true}) {
+    fem::Structure<2> s = test::plate(0.001, L, T);
+    s.prescribe_displacement("left", [](const Vec2&) { return Vec2(0, 0); });  // the clamp
+    CouplingOptions o = Set::options(dp, true);
+    o.clamp_extension = extension;
+    FluidStructureInterface<2> iface(s, "gate", o);  // bottom, free end, top: the clamped end is not wetted
+    mps::Fluid<2> fluid(fluid_parameters(dp));
+    const int wall = fluid.add_solid_box(Vec2(-3 * dp, -0.012), Vec2(0, T + 0.02), "wall");
+    iface.attach(fluid, "plate");
+    fluid.add_fluid_box(Vec2(0, T), Vec2(L, T + 0.02));  // above
+    fluid.add_fluid_box(Vec2(0, -0.012), Vec2(L, 0));    // below
+    iface.move_particles(s, fluid);
+    fluid.step();
+    ASSERT_EQ(iface.filter()->clamp_extensions(), extension ? 1u : 0u);
+    const auto& g = fluid.group(wall);
+    const auto& nb = fluid.neighbors();
+    int across = 0, own_side = 0;
+    for (std::size_t i = g.first; i < g.first + g.count; ++i) {
+      const double yi = fluid.positions()[i].y();
+      for (int k = 0; k < nb.count_large(i); ++k) {
+        const std::uint32_t j = nb.neighbors(i)[k];
+        if (fluid.types()[j] != mps::ParticleType::fluid) continue;
+        const double yj = fluid.positions()[j].y();
+        const bool other = (yi > 0.5 * T && yj < 0) || (yi < 0.5 * T && yj > T);
+        across += other;
+        own_side += !other;
+      }
+    }
+    std::printf("clamp extension %s: wall-fluid pairs across the mid-plane %d, on the own side %d\n",
+                extension ? "on " : "off", across, own_side);
+    if (extension) EXPECT_EQ(across, 0);
+    else EXPECT_GT(across, 0);  // the leak exists without it
+    EXPECT_GT(own_side, 100);   // the wall keeps its water
+  }
+}
