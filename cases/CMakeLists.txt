@@ -4,8 +4,8 @@
 set(MPSFEM_ACCEPTANCE_CASES cantilever still_water hydrostatic_plate antoci_gate)
 # Tiers whose gates do not pass yet (README "Cases"): tests labelled "pending", run on purpose
 # with  ctest -L pending  and kept out of CI until they pass.
-set(MPSFEM_PENDING_CASES dam_break)
-set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break)
+set(MPSFEM_PENDING_CASES dam_break liao_2d)
+set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break ci.liao_2d full.liao_2d)
 
 foreach(case ${MPSFEM_ACCEPTANCE_CASES} ${MPSFEM_PENDING_CASES})
   foreach(tier ci full)
@@ -33,6 +33,17 @@ foreach(case dam_break)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(stability.${case} PROPERTIES LABELS acceptance)
 endforeach()
+
+# liao_2d (pending: its ci tier fails the peak-time and halved-step gates, README "Measured"): the
+# coupled dam break through the first impact and the plate's first peak (0.31 s at ci), every
+# invariant asserted after every step (no fluid inside the plate, none leaving the tank, PPE and
+# Newton converged, no NaN). To 0.32 s: past it the scheme needs step halvings (from 0.36 s at
+# ci), which the ci tier's own gate counts. ~1.5 k steps, minutes on one core.
+add_test(NAME stability.liao_2d
+         COMMAND mpsfem run ${CMAKE_CURRENT_SOURCE_DIR}/liao_2d --tier ci --set "time.end=0.32 s"
+                 --out ${PROJECT_BINARY_DIR}/stability/liao_2d
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(stability.liao_2d PROPERTIES LABELS acceptance)
 
 # Bad input: exit code 2, a message naming file, key and problem, and no output directory.
 function(mpsfem_input_error_test name regex)

@@ -209,6 +209,11 @@ Plan Plan::read(Section v) {
   if (auto vs = v.optional_section("variants")) {
     for (const auto& name : vs->table_keys()) {
       auto s = vs->section(name);
+      // enabled = false: a variant a tier does not run (its metrics must then be disabled too).
+      if (!s.flag("enabled", true)) {
+        vs->skip(name);
+        continue;
+      }
       VariantSpec var;
       var.name = name;
       var.overrides = s.text_list("set");
@@ -220,7 +225,7 @@ Plan Plan::read(Section v) {
   for (const auto& m : plan.metrics) {
     bool ok = m.run == "base";
     for (const auto& var : plan.variants) ok = ok || var.name == m.run;
-    if (!ok) v.section("metrics").section(m.name).fail("run", "no variant named '" + m.run + "'");
+    if (!ok) v.section("metrics").section(m.name).fail("run", "no variant named '" + m.run + "' (or it is disabled: enabled = false)");
     if (m.minus_run.empty()) continue;
     ok = m.minus_run == "base";
     for (const auto& var : plan.variants) ok = ok || var.name == m.minus_run;

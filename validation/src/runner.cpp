@@ -237,6 +237,13 @@ std::set<std::string> used_references(const Plan& plan, bool base_only, bool fig
   return names;
 }
 
+// The results.h5 of a run: <dir>/<run>/, or with --from on a single run's folder, <dir>/ itself.
+fs::path snapshot_results(const fs::path& dir, const std::string& run, bool from) {
+  const fs::path p = fs::absolute(dir / run / "results.h5");
+  if (from && run == "base" && !fs::exists(p) && fs::exists(dir / "results.h5")) return fs::absolute(dir / "results.h5");
+  return p;
+}
+
 MetricResult evaluate_one(const MetricSpec& m, const Run& r, References& refs) {
   const auto it = r.result.probes.find(m.probe);
   return evaluate(m, it == r.result.probes.end() ? nullptr : &it->second, refs.get(m.reference, m.probe, r), r.status(),
@@ -659,7 +666,7 @@ int validate(const ValidateOptions& o) {
   toml::array snapshots;
   for (const auto& sn : plan.snapshots) {
     toml::table t{{"name", sn.name}, {"title", sn.title}, {"stress", sn.stress},
-                  {"results", fs::absolute((from ? o.from_dir : o.out_dir) / sn.run / "results.h5").string()},
+                  {"results", snapshot_results(from ? o.from_dir : o.out_dir, sn.run, from).string()},
                   {"out", fs::absolute(o.out_dir / (sn.name + ".png")).string()},
                   {"times", to_array(sn.times)}};
     if (!sn.xlim.empty()) t.insert("xlim", to_array(sn.xlim));
