@@ -114,6 +114,42 @@ TEST(sceneSubiteration, TrialVelocityModesReachTheirOwnFixedPoints) {
   EXPECT_GT(std::abs(xm - xn), 1e-4 * std::abs(xm));
 }
 
+TEST(sceneSubiteration, ADryInterfaceConvergesInOneSubiterationToTheStructuresOwnStep) {
+  // The water 8 cm from the gate and the gate 2 cm above the floor (r_e,lap = 2 cm; on the floor,
+  // its interface particles share pressure with the floor's wall particles), stretching under its
+  // own weight: every interface pressure is zero, so the load does not depend on the trial and the
+  // step is the structure's own, taken in one sub-iteration. The staggered scheme (the structure
+  // under the fluid step's loads: zero) moves it the same way.
+  const std::vector<std::string> dry = {"fluid.blocks.water.min=[\"0.15 m\", \"0 m\"]",
+                                        "fluid.blocks.water.max=[\"0.2 m\", \"0.03 m\"]",
+                                        "structure.gate.geometry_parameters.y0=\"0.02 m\"",
+                                        "structure.gate.geometry_parameters.length=\"0.03 m\"",
+                                        "probes.free_end_x.point=[\"0.06 m\", \"0.02 m\"]",
+                                        "structure.gate.self_weight=true",
+                                        "probes.free_end_y.kind=\"structure_displacement\"",
+                                        "probes.free_end_y.structure=\"gate\"",
+                                        "probes.free_end_y.point=[\"0.06 m\", \"0.02 m\"]",
+                                        "probes.free_end_y.component=\"y\""};
+  auto with = [&](const std::string& extra) {
+    auto sets = dry;
+    sets.push_back(extra);
+    return sets;
+  };
+  const auto sub = run(with("coupling.gate.subiteration_tolerance=1e-8"), "dry");
+  const auto css = run(with("coupling.gate.scheme=\"staggered\""), "dry_css");
+  ASSERT_FALSE(sub.failed) << sub.failure;
+  ASSERT_FALSE(css.failed) << css.failure;
+  const auto& it = sub.probes.at("iterations").y;
+  const auto &y = sub.probes.at("free_end_y").y, &y_css = css.probes.at("free_end_y").y;
+  ASSERT_EQ(y.size(), 5u);
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    EXPECT_EQ(it[k], 1.0) << "sample " << k;
+    // the same structure steps under the same (zero) load: equal to round-off
+    EXPECT_NEAR(y[k], y_css[k], 1e-12 * std::abs(y_css[k]) + 1e-18) << "sample " << k;
+  }
+  EXPECT_LT(y.back(), -1e-9);  // it moves: the free end sinks as the gate stretches
+}
+
 TEST(sceneSubiteration, PreconditionsAreInputErrors) {
   EXPECT_THROW(run({"coupling.gate.structure_step_every=2"}, "window"), InputError);
   EXPECT_THROW(run({"coupling.gate.scheme=\"newton\""}, "scheme"), InputError);
