@@ -80,6 +80,7 @@ TEST(sceneWalls, ATabulatedMotionIsReadFromTheReferenceDirectory) {
   EXPECT_NE(none.find("walls.gate_measured.motion.file"), std::string::npos) << none;
   EXPECT_NE(none.find("--reference-dir"), std::string::npos) << none;
   const auto dir = std::filesystem::path(testing::TempDir()) / "mpsfem_table_motion";
+  std::filesystem::remove_all(dir);  // an earlier run's table must not be found
   std::filesystem::create_directories(dir / "liao_2d");
   EXPECT_NE(error_of(dir).find("reference file not found"), std::string::npos);
   // a malformed table names the file and the line
