@@ -29,12 +29,6 @@ TimeControl read_time(Section t, bool has_fluid) {
   return c;
 }
 
-int component_index(Section& p, int dim) {
-  const std::string c = p.text("component", {}, dim == 2 ? std::vector<std::string>{"x", "y"}
-                                                        : std::vector<std::string>{"x", "y", "z"});
-  return c == "x" ? 0 : c == "y" ? 1 : 2;
-}
-
 template <int dim>
 std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>>& structures,
                                const mps::Fluid<dim>* fluid, const std::vector<CouplingComponent<dim>>& couplings,

@@ -207,9 +207,7 @@ std::optional<Probe> read_fluid_probe(Section p, const std::string& name, const 
       if (fluid->group(k).name == wall) group = k;
     if (group < 0) p.fail("wall", "no enabled wall named '" + wall + "'");
     if (!fluid->group(group).motion) p.fail("wall", "wall '" + wall + "' has no [walls." + wall + ".motion]");
-    const std::string c = p.text("component", {}, dim == 2 ? std::vector<std::string>{"x", "y"}
-                                                            : std::vector<std::string>{"x", "y", "z"});
-    const int comp = c == "x" ? 0 : c == "y" ? 1 : 2;
+    const int comp = component_index(p, dim);
     return Probe{name, "m", [fluid, group, comp] {
                    const auto& g = fluid->group(group);
                    Vec<dim> x, v;

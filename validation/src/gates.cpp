@@ -148,13 +148,18 @@ MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Refere
     os << "run failed at t = " << run.simulated_time_s << " s (value over the computed part only): " << run.failure;
     res.missing = os.str();
   }
+  apply_gate(m, res);
+  return res;
+}
+
+void apply_gate(const MetricSpec& m, MetricResult& res) {
   if (!std::isfinite(res.value) && res.missing.empty()) res.missing = "metric is not finite";
+  res.pass = false;
   if (res.missing.empty()) {
     if (m.limit) res.pass = res.value <= *m.limit;
     else if (m.range) res.pass = res.value >= m.range->first && res.value <= m.range->second;
     else res.pass = true;  // reported, not gated
   }
-  return res;
 }
 
 std::optional<double> signed_error(const MetricResult& m) {

@@ -46,6 +46,9 @@ struct MetricResult {
 /// probe); `ref`: m.reference resolved (ignored when the metric has none); `upper`:
 /// m.reference_upper resolved (band_fraction). Not passed, with the reason in `missing`, when
 /// the run's data or a reference is unavailable, the value is not finite or the run failed.
+/// res.pass from res.value and the metric's limit or range (false while res.missing says why).
+void apply_gate(const MetricSpec& m, MetricResult& res);
+
 MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Reference& ref, const RunStatus& run,
                       const Reference& upper = {});
 

@@ -222,15 +222,18 @@ Plan Plan::read(Section v) {
       plan.variants.push_back(var);
     }
   }
+  // "base" or an enabled variant
+  const auto is_run = [&plan](const std::string& name) {
+    return name == "base" || std::any_of(plan.variants.begin(), plan.variants.end(),
+                                         [&](const VariantSpec& var) { return var.name == name; });
+  };
+  const std::string no_variant = "' (or it is disabled: enabled = false)";
   for (const auto& m : plan.metrics) {
-    bool ok = m.run == "base";
-    for (const auto& var : plan.variants) ok = ok || var.name == m.run;
-    if (!ok) v.section("metrics").section(m.name).fail("run", "no variant named '" + m.run + "' (or it is disabled: enabled = false)");
+    if (!is_run(m.run)) v.section("metrics").section(m.name).fail("run", "no variant named '" + m.run + no_variant);
     if (m.minus_run.empty()) continue;
-    ok = m.minus_run == "base";
-    for (const auto& var : plan.variants) ok = ok || var.name == m.minus_run;
-    if (!ok || m.minus_run == m.run)
-      v.section("metrics").section(m.name).fail("minus_run", ok ? "must differ from run" : "no variant named '" + m.minus_run + "'");
+    if (!is_run(m.minus_run) || m.minus_run == m.run)
+      v.section("metrics").section(m.name).fail(
+          "minus_run", is_run(m.minus_run) ? "must differ from run" : "no variant named '" + m.minus_run + no_variant);
   }
   if (auto fs = v.optional_section("figures")) {
     for (const auto& name : fs->table_keys()) {
@@ -260,9 +263,7 @@ Plan Plan::read(Section v) {
       if (s.has("xlim")) sn.xlim = s.quantities("xlim", "m", 2);
       if (s.has("ylim")) sn.ylim = s.quantities("ylim", "m", 2);
       sn.stress = s.text("stress", std::string("von_mises"), {"von_mises", "sxx", "syy", "sxy"});
-      bool ok = sn.run == "base";
-      for (const auto& var : plan.variants) ok = ok || var.name == sn.run;
-      if (!ok) s.fail("run", "no variant named '" + sn.run + "'");
+      if (!is_run(sn.run)) s.fail("run", "no variant named '" + sn.run + no_variant);
       plan.snapshots.push_back(sn);
     }
   }

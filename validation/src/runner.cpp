@@ -261,17 +261,14 @@ MetricResult evaluate_run(const MetricSpec& m, const Run& r, References& refs, c
   res.definition += " on run '" + m.run + "' minus the same on run '" + m.minus_run + "'";
   if (!other) {
     res.missing = "no run named '" + m.minus_run + "'";
-    res.pass = false;
-    return res;
+  } else {
+    const MetricResult b = evaluate_one(m, *other, refs);
+    if (!b.missing.empty() && res.missing.empty()) res.missing = "run " + m.minus_run + ": " + b.missing;
+    res.value -= b.value;
+    res.measured = res.value;
+    res.reference_value = std::nan("");
   }
-  const MetricResult b = evaluate_one(m, *other, refs);
-  if (!b.missing.empty() && res.missing.empty()) res.missing = "run " + m.minus_run + ": " + b.missing;
-  res.value -= b.value;
-  res.measured = res.value;
-  res.reference_value = std::nan("");
-  if (!res.missing.empty()) res.pass = false;
-  else if (m.limit) res.pass = std::abs(res.value) <= *m.limit;
-  else if (m.range) res.pass = res.value >= m.range->first && res.value <= m.range->second;
+  apply_gate(m, res);
   return res;
 }
 
