@@ -53,7 +53,7 @@ Structure<dim>::Structure(Mesh<dim> mesh, const StVenantKirchhoff& material, con
   lambda_ = material_.effective_lambda(dim, options_.plane_model);
   mu_ = material_.mu();
   const int n = num_dofs();
-  u_ = v_ = a_ = nodal_external_ = Eigen::VectorXd::Zero(n);
+  u_ = v_ = a_ = nodal_external_ = body_force_ = Eigen::VectorXd::Zero(n);
   fixed_.assign(n, 0);
   for (const auto& group : options_.clamps) {
     auto it = mesh_.node_groups.find(group);
@@ -281,7 +281,7 @@ void Structure<dim>::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, s
 
 template <int dim>
 Eigen::VectorXd Structure<dim>::external_force() const {
-  return gravity_force_ + nodal_external_;
+  return gravity_force_ + body_force_ + nodal_external_;
 }
 
 template <int dim>
@@ -312,6 +312,26 @@ void Structure<dim>::set_initial_velocity(const VectorField& v0) {
   const Eigen::VectorXd af = mass.solve(rhs);
   a_.setZero();
   for (std::size_t k = 0; k < free_dofs_.size(); ++k) a_[free_dofs_[k]] = af[k];
+}
+
+template <int dim>
+void Structure<dim>::set_body_acceleration(const BodyAcceleration& b) {
+  body_force_.setZero(num_dofs());
+  for (int e = 0; e < mesh_.num_elements(); ++e) {
+    const ElementData& el = elements_[e];
+    const auto& conn = mesh_.element_nodes[e];
+    const int nn = el.ref->num_nodes();
+    for (int q = 0; q < el.ref->num_points(); ++q) {
+      const Eigen::VectorXd& N = el.ref->N(q);
+      Vec<dim> x = Vec<dim>::Zero(), v = Vec<dim>::Zero();
+      for (int i = 0; i < nn; ++i) {
+        x += N[i] * (mesh_.nodes[conn[i]] + u_.template segment<dim>(dim * conn[i]));
+        v += N[i] * v_.template segment<dim>(dim * conn[i]);
+      }
+      const Vec<dim> f = material_.density * el.dV[q] * b(x, v);
+      for (int i = 0; i < nn; ++i) body_force_.template segment<dim>(dim * conn[i]) += N[i] * f;
+    }
+  }
 }
 
 template <int dim>

@@ -88,6 +88,14 @@ public:
   /// Nodal forces (size num_dofs, node-major: dof = node*dim + d) added to gravity from the next
   /// step on; they stay until replaced. The fluid coupling calls this every step.
   void set_external_forces(const Eigen::VectorXd& nodal);
+  /// A body force per unit mass that depends on the material point's current position x = X + u
+  /// and velocity v: a rolling frame's apparent gravity, Euler, centrifugal and Coriolis terms
+  /// (core/rotating_frame.hpp).
+  using BodyAcceleration = std::function<Vec<dim>(const Vec<dim>& x, const Vec<dim>& v)>;
+  /// Sets the consistent load rho int N b(x, v) dV of b at the current state (x and v interpolated
+  /// at the Gauss points), added to the external force from the next step on until replaced:
+  /// evaluate it at the start of every step (an explicit body force: its lag is one step).
+  void set_body_acceleration(const BodyAcceleration& b);
   /// Fixes every dof of the group's nodes at u(X) (static problems, patch tests). Throws
   /// InputError if the group does not exist.
   void prescribe_displacement(const std::string& group, const VectorField& u);
@@ -183,7 +191,7 @@ private:
   StructureOptions<dim> options_;
   double lambda_ = 0, mu_ = 0;
   double time_ = 0;
-  Eigen::VectorXd u_, v_, a_, nodal_external_, gravity_force_;
+  Eigen::VectorXd u_, v_, a_, nodal_external_, gravity_force_, body_force_;
   std::vector<char> fixed_;
   std::vector<ElementData> elements_;
   bool system_ready_ = false;

@@ -227,6 +227,20 @@ template <int dim> void Fluid<dim>::reorder_fluid() {
   nb_.invalidate();
 }
 
+template <int dim> void Fluid<dim>::set_frame(std::shared_ptr<const RotatingFrame<dim>> frame) {
+  frame_ = std::move(frame);
+}
+
+template <int dim> void Fluid<dim>::update_body(double t) {
+  const std::size_t n = p_.size(), b = boundary_count_;
+  body_.resize(n);
+  const RollState s = frame_->roll(t);
+  const Vec<dim> zero = Vec<dim>::Zero();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    body_[i] = frame_->body_acceleration(s, p_.position[i], i < b ? zero : p_.velocity[i]);
+}
+
 template <int dim> void Fluid<dim>::interpolate_ghost_pressure() {
   const double rho = prm_.density;
   if (prm_.wall_pressure == WallPressure::extrapolated) {
@@ -243,7 +257,7 @@ template <int dim> void Fluid<dim>::interpolate_ghost_pressure() {
         const Vec<dim> d = p_.position[i] - p_.position[j];
         const double wj = w(d.norm());
         sw += wj;
-        swp += wj * (p_.pressure[j] + rho * prm_.gravity.dot(d));
+        swp += wj * (p_.pressure[j] + rho * body(i).dot(d));
       }
       p_.pressure[i] = sw > 0 ? std::max(0.0, swp / sw) : 0.0;
     }
@@ -257,7 +271,7 @@ template <int dim> void Fluid<dim>::interpolate_ghost_pressure() {
       p_.pressure[i] = 0;
       continue;
     }
-    p_.pressure[i] = std::max(0.0, p_.pressure[w] + rho * prm_.gravity.dot(p_.position[i] - p_.position[w]));
+    p_.pressure[i] = std::max(0.0, p_.pressure[w] + rho * body(w).dot(p_.position[i] - p_.position[w]));
   }
 }
 
@@ -340,7 +354,7 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
   }
   {
     auto s = scope(Stage::explicit_terms);
-    const Vec<dim> g = prm_.gravity;
+    if (frame_) update_body(t_new);
     if (nu > 0) {
       const auto c = context();
       const auto is_wall = [this](std::uint32_t j) { return p_.type[j] == ParticleType::wall; };
@@ -351,13 +365,13 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
       }
 #pragma omp parallel for schedule(static)
       for (std::size_t i = b; i < n; ++i) {
-        p_.velocity[i] += dt * (g + work_[i]);
+        p_.velocity[i] += dt * (body(i) + work_[i]);
         p_.position[i] += dt * p_.velocity[i];
       }
     } else {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = b; i < n; ++i) {
-        p_.velocity[i] += dt * g;
+        p_.velocity[i] += dt * body(i);
         p_.position[i] += dt * p_.velocity[i];
       }
     }
@@ -368,6 +382,7 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
       reorder_fluid();
     }
     search();
+    if (frame_) update_body(t_new);  // the reorder permuted the fluid block: the mirror's b at x*
   }
   if (prm_.collision) {
     auto s = scope(Stage::collision);
@@ -386,7 +401,7 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
   }
   {
     auto s = scope(Stage::ppe_assembly);
-    ppe_.assemble(c, p_, prm_, dt, lc_.n0_density);
+    ppe_.assemble(c, p_, prm_, dt, lc_.n0_density, frame_ ? &body_ : nullptr);
     if (prm_.ppe_warm_start) ppe_.guess_from(p_, x_solve_);
     else std::fill(x_solve_.begin(), x_solve_.end(), 0.0);
   }

@@ -57,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rotating_frame.hpp"
 #include "core/stage_timer.hpp"
 #include "core/vec.hpp"
 #include "mps/generation.hpp"
@@ -122,6 +123,13 @@ public:
 
   /// Pairs to drop after every neighbour search (applied in the order added; see pair_filter.hpp).
   void add_pair_filter(std::shared_ptr<PairFilter<dim>> filter);
+
+  /// Solve in a rolling frame (core/rotating_frame.hpp): every fluid particle gets the frame's
+  /// apparent body force b(x, v, t) in place of gravity, and the wall mirror (ghost pressures, the
+  /// PPE's ghost Neumann term) uses b at its wall particle: dp/dn = rho b.n, the hydrostatics of
+  /// the accelerating tank. The walls themselves stay at rest in the frame.
+  void set_frame(std::shared_ptr<const RotatingFrame<dim>> frame);
+  const RotatingFrame<dim>* frame() const { return frame_.get(); }
 
   // --- moving boundaries
   void set_motion(int group, std::shared_ptr<const Motion<dim>> motion);
@@ -195,6 +203,8 @@ private:
   std::vector<std::shared_ptr<PairFilter<dim>>> filters_;
   PressurePoisson<dim> ppe_;
   LinearSolver solver_;
+  std::shared_ptr<const RotatingFrame<dim>> frame_;  // null: the inertial frame, body force = gravity
+  std::vector<Vec<dim>> body_;  // with a frame: the body force per unit mass of every particle
   StageTimer timer_;
   std::array<int, stage_count> stage_id_{};
   // per-step buffers, sized once
@@ -213,6 +223,9 @@ private:
   void search();  // neighbour lists at the current positions, then the pair filters
   void reorder_fluid();
   void interpolate_ghost_pressure();
+  /// With a frame: body_ at time t from the current positions (and the fluid's velocities).
+  void update_body(double t);
+  const Vec<dim>& body(std::size_t i) const { return frame_ ? body_[i] : prm_.gravity; }
   void collide(double dt);
   OperatorContext<dim> context() const;
   [[noreturn]] void fail(std::size_t particle, const std::string& what) const;

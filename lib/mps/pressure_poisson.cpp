@@ -18,7 +18,8 @@ template <int dim> void PressurePoisson<dim>::set_unknowns(const Particles<dim>&
 
 template <int dim>
 void PressurePoisson<dim>::assemble(const OperatorContext<dim>& c, const Particles<dim>& p,
-                                    const Parameters<dim>& prm, double dt, double n0) {
+                                    const Parameters<dim>& prm, double dt, double n0,
+                                    const std::vector<Vec<dim>>* body) {
   const int n = sys_.n;
   const auto& type = p.type;
   const auto& surf = p.surface;
@@ -66,7 +67,7 @@ void PressurePoisson<dim>::assemble(const OperatorContext<dim>& c, const Particl
         // stencil and push the lowest fluid rows into compression).
         // (a dry wall particle, surface-flagged, is air-like: no mirror either)
         if ((type[j] == ParticleType::ghost ? mirror_ghosts : mirror_walls) && !surf[j])
-          neumann += w * rho * prm.gravity.dot(rij);
+          neumann += w * rho * (body ? (*body)[i] : prm.gravity).dot(rij);
         continue;
       }
       diag += w;  // surface neighbours (p = 0) still count on the diagonal

@@ -21,9 +21,10 @@ public:
   /// Fixes the unknown set: fluid and wall particles of p (call after particles are added).
   void set_unknowns(const Particles<dim>& p, bool walls_are_unknowns);
   /// Fills system() from the provisional state (positions c.x, velocities p.velocity, number
-  /// density p.number_density, surface flags). OpenMP over rows.
+  /// density p.number_density, surface flags). OpenMP over rows. `body`: the body force per unit
+  /// mass of every particle (a rolling frame's); null: prm.gravity everywhere.
   void assemble(const OperatorContext<dim>& c, const Particles<dim>& p, const Parameters<dim>& prm,
-                double dt, double n0);
+                double dt, double n0, const std::vector<Vec<dim>>* body = nullptr);
   const CsrSystem& system() const { return sys_; }
   /// Initial guess from the particles' current pressure (0 on surface rows).
   void guess_from(const Particles<dim>& p, std::vector<double>& x) const;

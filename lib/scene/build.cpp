@@ -1,6 +1,8 @@
 #include <cmath>
 
+#include "core/curve_file.hpp"
 #include "core/error.hpp"
+#include "core/rotating_frame.hpp"
 #include "scene/fluid_component.hpp"
 #include "scene/scene_checks.hpp"
 #include "scene/scene_simulation.hpp"
@@ -29,10 +31,41 @@ TimeControl read_time(Section t, bool has_fluid) {
   return c;
 }
 
+// [frame]: the scene is solved in the frame of a tank that rolls about `centre` (paper §4.4, eq. 38):
+// walls and clamps stay at rest in it, and every fluid particle and structure gets the frame's
+// apparent body force (core/rotating_frame.hpp). kind = "sine": theta = amplitude sin(2 pi frequency t);
+// kind = "raised_cosine": theta = amplitude (1 - cos(2 pi frequency t)) / 2, from rest;
+// kind = "table": a measured roll history (t [s], theta [deg]) from the reference data.
+template <int dim>
+std::shared_ptr<const RotatingFrame<dim>> read_frame(Section root, const Vec<dim>& gravity) {
+  auto f = root.optional_section("frame");
+  if (!f) return nullptr;
+  if (!f->flag("enabled", true)) return nullptr;
+  const std::string kind = f->text("kind", {}, {"sine", "raised_cosine", "table"});
+  Vec<dim> centre;
+  const auto c = f->quantities("centre", "m", dim);
+  for (int d = 0; d < dim; ++d) centre[d] = c[d];
+  std::shared_ptr<const RollLaw> law;
+  if (kind == "sine" || kind == "raised_cosine") {
+    const double theta0 = f->quantity("amplitude", "rad", {}, Range::any());
+    const double w = 2.0 * M_PI * f->quantity("frequency", "Hz", {}, Range::positive());
+    if (kind == "sine") law = std::make_shared<SineRoll>(theta0, w);
+    else law = std::make_shared<RaisedCosineRoll>(theta0, w);
+  } else {
+    const auto path = f->reference_file("file");
+    TimeSeries th = read_curve(path.string(), 0, 1, 1.0, 1.0, "roll table");
+    if (th.size() < 3) f->fail("file", path.string() + ": a roll table needs at least 3 rows");
+    for (auto& y : th.y) y *= M_PI / 180.0;  // the file's angles are in degrees (PROVENANCE.md)
+    f->derived("t_end", th.t.back(), "s");
+    law = std::make_shared<TabulatedRoll>(th);
+  }
+  return std::make_shared<RotatingFrame<dim>>(law, centre, gravity);
+}
+
 template <int dim>
 std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>>& structures,
                                const mps::Fluid<dim>* fluid, const std::vector<CouplingComponent<dim>>& couplings,
-                               const Vec<dim>& gravity) {
+                               const Vec<dim>& gravity, std::shared_ptr<const RotatingFrame<dim>> frame) {
   auto probes = root.optional_section("probes");
   std::vector<Probe> out;
   if (!probes) return out;
@@ -47,8 +80,34 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
                                                  "fluid_kinetic_energy", "fluid_max_speed", "surface_particles_below",
                                                  "interface_force", "interface_force_ratio", "coupling_iterations",
                                                  "coupling_residual", "coupling_unconverged_steps",
-                                                 "coupling_halved_steps", "structure_energy", "wall_displacement",
-                                                 "interface_pressure_force"});
+                                                 "coupling_halved_steps", "structure_energy", "wall_displacement", "fluid_centroid",
+                                                 "interface_pressure_force", "frame_angle", "surface_slope"});
+    if (kind == "frame_angle") {  // the tank's roll angle theta(t) [deg]
+      if (!frame) p.fail("kind", "a frame_angle probe needs a [frame]");
+      const mps::Fluid<dim>* f = fluid;
+      const auto* s0 = structures.empty() ? nullptr : structures.front().model.get();
+      if (!f && !s0) p.fail("kind", "a frame_angle probe needs a fluid or a structure to take the time from");
+      out.push_back({name, "deg", [frame, f, s0] { return frame->roll(f ? f->time() : s0->time()).angle * 180.0 / M_PI; }});
+      continue;
+    }
+    if (kind == "surface_slope") {
+      // The free surface's slope angle [deg] between two water-level gauges on the floor (left, right):
+      // atan((h_right - h_left) / (x_right - x_left)) in the tank; frame = "world" adds the roll angle,
+      // so a surface that stays level in the world reads 0 (positive: rising to the right).
+      if (!fluid) p.fail("kind", "a surface_slope probe needs a [fluid]");
+      const auto l = p.quantities("left", "m", dim), r = p.quantities("right", "m", dim);
+      Vec<dim> left, right;
+      for (int d = 0; d < dim; ++d) left[d] = l[d], right[d] = r[d];
+      if (!(right[0] > left[0])) p.fail("right", "must lie to the right of `left` (larger x)");
+      const bool world = p.text("frame", std::string("tank"), {"tank", "world"}) == "world";
+      if (world && !frame) p.fail("frame", "\"world\" needs a [frame] (without one the tank is the world)");
+      out.push_back({name, "deg", [fluid, left, right, world, frame] {
+                       const double a = std::atan2(fluid->water_level_at(right) - fluid->water_level_at(left),
+                                                   right[0] - left[0]);
+                       return (a + (world ? frame->roll(fluid->time()).angle : 0.0)) * 180.0 / M_PI;
+                     }});
+      continue;
+    }
     if (kind == "interface_force" || kind == "interface_force_ratio" || kind == "interface_pressure_force" || kind == "coupling_iterations" ||
         kind == "coupling_residual" || kind == "coupling_unconverged_steps" || kind == "coupling_halved_steps") {
       // The total nodal force of an interface (force audit), or its magnitude over a reference load (FIE).
@@ -142,10 +201,13 @@ std::unique_ptr<Simulation> build_dim(CaseFile& file) {
   Vec<dim> gravity;
   for (int d = 0; d < dim; ++d) gravity[d] = g[d];
 
+  const auto frame = read_frame<dim>(root, gravity);
   std::vector<StructureComponent<dim>> structures;
   if (auto ss = root.optional_section("structure"))
-    for (const auto& name : ss->table_keys()) structures.push_back(read_structure<dim>(ss->section(name), name, gravity));
+    for (const auto& name : ss->table_keys())
+      structures.push_back(read_structure<dim>(ss->section(name), name, frame ? Vec<dim>::Zero() : gravity));
   auto fluid = read_fluid<dim>(root, gravity, time.dt, time.dt_max);
+  if (fluid && frame) fluid->set_frame(frame);
   if (structures.empty() && !fluid)
     root.fail("structure", "the scene has nothing to simulate: no [structure.<name>] and no [fluid] table");
   std::vector<CouplingComponent<dim>> couplings;
@@ -164,10 +226,10 @@ std::unique_ptr<Simulation> build_dim(CaseFile& file) {
   }
   // Probes keep pointers to the components: structures and fluid live on the heap, and moving the
   // couplings vector into the simulation keeps its elements where they are.
-  auto probes = read_probes<dim>(root, structures, fluid.get(), couplings, gravity);
+  auto probes = read_probes<dim>(root, structures, fluid.get(), couplings, gravity, frame);
   auto checks = read_checks<dim>(root.optional_section("checks"), structures, fluid.get());
   return std::make_unique<SceneSimulation<dim>>(time, std::move(fluid), std::move(structures), std::move(couplings),
-                                                std::move(probes), std::move(checks));
+                                                std::move(probes), std::move(checks), frame);
 }
 
 }  // namespace

@@ -185,7 +185,22 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
     auto b = blocks.section(name);
     Vec<dim> lo, hi;
     read_box<dim>(b, lo, hi);
-    if (fluid->add_fluid_box(lo, hi) == 0) b.fail("max", "the block is smaller than one particle spacing");
+    if (b.has("surface_amplitude") || b.has("surface_wavelength")) {
+      // An initial standing wave on the block's top: y = max_y + a cos(2 pi (x - min_x) / lambda),
+      // particles kept where their centre lies below it (lambda = twice the tank's length: the first
+      // sloshing mode). Zero velocity: the wave starts at its largest elevation.
+      const double a = b.quantity("surface_amplitude", "m", {}, Range::any());
+      const double lambda = b.quantity("surface_wavelength", "m", {}, Range::positive());
+      if (std::abs(a) >= hi[dim - 1] - lo[dim - 1]) b.fail("surface_amplitude", "must be smaller than the block's height");
+      Vec<dim> top = hi;
+      top[dim - 1] += std::abs(a);
+      std::vector<Vec<dim>> x;
+      for (const auto& q : mps::generate_fluid_box<dim>(p.dp, lo, top))
+        if (q[dim - 1] < hi[dim - 1] + a * std::cos(2.0 * M_PI * (q[0] - lo[0]) / lambda)) x.push_back(q);
+      if (fluid->add_fluid(x) == 0) b.fail("max", "the block is smaller than one particle spacing");
+    } else if (fluid->add_fluid_box(lo, hi) == 0) {
+      b.fail("max", "the block is smaller than one particle spacing");
+    }
   }
   if (fluid->fluid_count() == 0) f.fail("blocks", "no fluid particles: add a [fluid.blocks.<name>] box");
   return fluid;
@@ -195,7 +210,7 @@ template <int dim>
 std::optional<Probe> read_fluid_probe(Section p, const std::string& name, const std::string& kind,
                                       const mps::Fluid<dim>* fluid) {
   if (kind != "water_level" && kind != "pressure" && kind != "fluid_kinetic_energy" && kind != "fluid_max_speed" &&
-      kind != "surface_particles_below" && kind != "wall_displacement")
+      kind != "surface_particles_below" && kind != "wall_displacement" && kind != "fluid_centroid")
     return std::nullopt;
   if (!fluid) p.fail("kind", "a " + kind + " probe needs a [fluid]");
   if (kind == "wall_displacement") {
@@ -213,6 +228,20 @@ std::optional<Probe> read_fluid_probe(Section p, const std::string& name, const 
                    Vec<dim> x, v;
                    g.motion->state(fluid->time(), g.reference.front(), x, v);
                    return x[comp] - g.reference.front()[comp];
+                 }};
+  }
+  if (kind == "fluid_centroid") {
+    // The fluid's centre of mass along one axis [m]: an integral measure of a sloshing mode, free of
+    // the particle-scale noise of a wave gauge.
+    const int comp = component_index(p, dim);
+    return Probe{name, "m", [fluid, comp] {
+                   double sum = 0.0;
+                   long n = 0;
+                   const auto& t = fluid->types();
+                   const auto& x = fluid->positions();
+                   for (std::size_t i = 0; i < x.size(); ++i)
+                     if (t[i] == mps::ParticleType::fluid) sum += x[i][comp], ++n;
+                   return n ? sum / static_cast<double>(n) : 0.0;
                  }};
   }
   if (kind == "water_level") {

@@ -42,9 +42,10 @@ template <int dim>
 SceneSimulation<dim>::SceneSimulation(TimeControl time, std::unique_ptr<mps::Fluid<dim>> fluid,
                                       std::vector<StructureComponent<dim>> structures,
                                       std::vector<CouplingComponent<dim>> couplings, std::vector<Probe> probes,
-                                      std::vector<SceneCheck> checks)
+                                      std::vector<SceneCheck> checks,
+                                      std::shared_ptr<const RotatingFrame<dim>> frame)
     : time_(time), fluid_(std::move(fluid)), structures_(std::move(structures)), couplings_(std::move(couplings)),
-      probes_(std::move(probes)), checks_(std::move(checks)) {
+      probes_(std::move(probes)), checks_(std::move(checks)), frame_(std::move(frame)) {
   coupling_of_.assign(structures_.size(), -1);
   structure_window_dt_.assign(structures_.size(), 0.0);
   for (std::size_t c = 0; c < couplings_.size(); ++c) coupling_of_[couplings_[c].structure] = static_cast<int>(c);
@@ -91,6 +92,7 @@ void SceneSimulation<dim>::advance(double dt) {
         if (!couplings_[c].interface->loads_ready()) continue;
         couplings_[c].interface->apply_loads(model);
       }
+      apply_frame_load(k, model.time() + structure_window_dt_[k]);
       newton_iterations_ += model.step(structure_window_dt_[k]).newton_iterations;
       structure_window_dt_[k] = 0.0;
     }
@@ -146,6 +148,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     // predictor, which carries any step-to-step oscillation of a_n into the trial).
     trial = s.displacements() + dt * s.velocities();
     accelerator_->start_step();
+    apply_frame_load(c.structure, s.time() + dt);  // from the state at n: the same in every sub-iteration
   }
   std::vector<double> history;  // |r| / |d - d_n| per sub-iteration
   for (int k = 1;; ++k) {
@@ -239,6 +242,15 @@ void SceneSimulation<dim>::check_invariants(long step, double t) {
 }
 
 template <int dim>
+void SceneSimulation<dim>::apply_frame_load(std::size_t k, double t_next) {
+  if (!frame_) return;
+  const RollState r = frame_->roll(t_next);
+  const bool weight = structures_[k].self_weight;
+  structures_[k].model->set_body_acceleration(
+      [this, &r, weight](const Vec<dim>& x, const Vec<dim>& v) { return frame_->body_acceleration(r, x, v, weight); });
+}
+
+template <int dim>
 double SceneSimulation<dim>::next_dt(double t) const {
   double dt = time_.dt > 0 ? time_.dt : std::min(time_.dt_max, fluid_->stable_dt());
   // Land on the end time exactly rather than overshoot it.
@@ -264,6 +276,14 @@ RunSize SceneSimulation<dim>::size() const {
 template <int dim>
 std::vector<std::string> SceneSimulation<dim>::active_stages() const {
   std::vector<std::string> out;
+  if (frame_) {
+    std::ostringstream os;
+    os << "rolling frame: solved in the tank's frame, rolling about (" << frame_->centre().transpose()
+       << ") m; apparent body force R^T g + Euler + centrifugal + Coriolis on the fluid and the structures";
+    for (const auto& s : structures_)
+      if (!s.self_weight) os << " ('" << s.name << "': without its self weight)";
+    out.push_back(os.str());
+  }
   for (const auto& s : structures_)
     out.push_back("structure '" + s.name + "': " + std::to_string(s.model->num_elements()) + " " + s.xdmf_topology +
                   " elements, " + std::to_string(s.model->num_nodes()) + " nodes, TL St. Venant-Kirchhoff, Newmark + Newton");
@@ -272,7 +292,7 @@ std::vector<std::string> SceneSimulation<dim>::active_stages() const {
     std::ostringstream os;
     os << "fluid (MPS): " << fluid_->fluid_count() << " fluid + " << fluid_->boundary_count()
        << " wall/ghost particles, dp = " << p.dp << " m, r_e = " << p.re_density << "/" << p.re_laplacian
-       << " dp, stages: explicit terms (gravity" << (p.viscosity > 0 ? " + viscosity" : "") << ")"
+       << " dp, stages: explicit terms (" << (frame_ ? "the frame's body force" : "gravity") << (p.viscosity > 0 ? " + viscosity" : "") << ")"
        << ", neighbour search, number density + free surface, PPE, correction";
     for (int g = 0; g < fluid_->group_count(); ++g)
       if (fluid_->group(g).motion) os << ", wall motion '" << fluid_->group(g).name << "'";

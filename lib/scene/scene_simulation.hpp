@@ -3,6 +3,7 @@
 // the time loop. The coupled step (paper Fig. 3) is `advance()`.
 #include <vector>
 
+#include "core/rotating_frame.hpp"
 #include "core/stage_timer.hpp"
 #include "mps/fluid.hpp"
 #include "scene/probe.hpp"
@@ -30,7 +31,7 @@ class SceneSimulation final : public Simulation {
 public:
   SceneSimulation(TimeControl time, std::unique_ptr<mps::Fluid<dim>> fluid, std::vector<StructureComponent<dim>> structures,
                   std::vector<CouplingComponent<dim>> couplings, std::vector<Probe> probes,
-                  std::vector<SceneCheck> checks = {});
+                  std::vector<SceneCheck> checks = {}, std::shared_ptr<const RotatingFrame<dim>> frame = nullptr);
 
   RunResult run(const RunOptions& options) override;
   double end_time() const override { return time_.end; }
@@ -52,6 +53,8 @@ private:
   /// The case's invariants ([checks]); the first violated one stops the run (NumericalError).
   void check_invariants(long step, double t);
   double next_dt(double t) const;
+  /// In a rolling frame: structure k's apparent body force for its next step, which ends at t_next.
+  void apply_frame_load(std::size_t k, double t_next);
   void declare_output(io::ResultsFile& out) const;
   void write_snapshot(io::ResultsFile& out, double t) const;
 
@@ -67,6 +70,7 @@ private:
   typename fem::Structure<dim>::State structure_state_n_;
   std::vector<Probe> probes_;
   std::vector<SceneCheck> checks_;
+  std::shared_ptr<const RotatingFrame<dim>> frame_;  // null: the inertial frame
   StageTimer timer_;
   int stage_structure_ = -1, stage_output_ = -1, stage_probes_ = -1, stage_interface_motion_ = -1,
       stage_interface_loads_ = -1, stage_checks_ = -1, stage_subiteration_ = -1;

@@ -74,7 +74,8 @@ StructureComponent<dim> read_structure(Section s, const std::string& name, const
   }
   o.rayleigh_alpha = s.quantity("rayleigh_alpha", "1/s", 0.0, Range::non_negative());
   o.rayleigh_beta = s.quantity("rayleigh_beta", "s", 0.0, Range::non_negative());
-  o.gravity = s.flag("self_weight", false) ? gravity : Vec<dim>::Zero();
+  c.self_weight = s.flag("self_weight", false);
+  o.gravity = c.self_weight ? gravity : Vec<dim>::Zero();
   o.newmark_beta = s.quantity("newmark_beta", "1", 0.25, Range{0.0, 0.5, false, true});
   o.newmark_gamma = s.quantity("newmark_gamma", "1", 0.5, Range{0.0, 1.0, false, false});
   o.residual_tolerance = s.quantity("newton_residual_tolerance", "1", 1e-8, Range::positive());

@@ -14,10 +14,12 @@ struct StructureComponent {
   std::unique_ptr<fem::Structure<dim>> model;
   std::string xdmf_topology;  // of its (single) element type
   int element_order = 2;
+  bool self_weight = false;  // in a rolling frame the scene applies it, tilted, with the frame's forces
 };
 
 /// Reads [structure.<name>], meshes its .geo through gmsh with the given element size, and builds
-/// the FE model with its clamps, loads and initial state.
+/// the FE model with its clamps, loads and initial state. `gravity`: the self weight's (zero in a
+/// rolling frame, whose body force the scene sets every step).
 template <int dim>
 StructureComponent<dim> read_structure(Section s, const std::string& name, const Vec<dim>& gravity);
 

@@ -130,6 +130,41 @@ AnalyticalSolution clamped_plate_static(const std::string& s, const std::string&
   return a;
 }
 
+// The first sloshing mode of a rectangular tank (linear theory): omega1^2 = g k tanh(k h), k = pi / W,
+// W the tank's length (walls.<tank>) and h the depth of the fluid block (its mean top).
+AnalyticalSolution sloshing_first_mode(const std::string& tank, const std::string& block, const toml::table& r,
+                                       const std::string& file) {
+  const std::string w = "walls." + tank + ".", b = "fluid.blocks." + block + ".";
+  if (!r.at_path(w + "max").as_array()) throw InputError(file, w + "max", "sloshing_first_mode needs the tank (target = its wall)");
+  if (!r.at_path(b + "max").as_array()) throw InputError(file, b + "max", "sloshing_first_mode needs the fluid block (key 'block')");
+  const int v = static_cast<int>(r.at_path(b + "max").as_array()->size()) - 1;
+  const double W = component(r, w + "max", 0, file) - component(r, w + "min", 0, file);
+  const double h = component(r, b + "max", v, file) - component(r, b + "min", v, file);
+  const double g = gravity_magnitude(r, file), k = std::numbers::pi / W;
+  const double omega = std::sqrt(g * k * std::tanh(k * h));
+  AnalyticalSolution a;
+  a.scalars["omega"] = omega;
+  a.scalars["period"] = 2.0 * std::numbers::pi / omega;
+  a.scalars["value"] = omega / (2.0 * std::numbers::pi);
+  std::ostringstream os;
+  os << "omega1^2 = g k tanh(k h), k = pi / W: W = " << W << " m, h = " << h << " m, f1 = " << a.scalars["value"]
+     << " Hz, T1 = " << a.scalars["period"] << " s";
+  a.formula = os.str();
+  return a;
+}
+
+// The forcing of a rolling frame, theta0 sin(2 pi f t): a periodic response repeats with 1 / f.
+AnalyticalSolution roll_period(const toml::table& r, const std::string& file) {
+  const double f = value_at(r, "frame.frequency", file);
+  AnalyticalSolution a;
+  a.scalars["period"] = 1.0 / f;
+  a.scalars["value"] = f;
+  std::ostringstream os;
+  os << "T = 1 / f = " << 1.0 / f << " s (the roll's frequency f = " << f << " Hz)";
+  a.formula = os.str();
+  return a;
+}
+
 }  // namespace
 
 AnalyticalSolution analytical_solution(const std::string& name, const std::string& target, const std::string& block,
@@ -139,9 +174,11 @@ AnalyticalSolution analytical_solution(const std::string& name, const std::strin
   if (name == "hydrostatic_pressure") return hydrostatic_pressure(target, probe, resolved, t_end, case_file);
   if (name == "gravity_wave_speed") return gravity_wave_speed(target, resolved, case_file);
   if (name == "clamped_plate_static") return clamped_plate_static(target, block, resolved, t_end, case_file);
+  if (name == "sloshing_first_mode") return sloshing_first_mode(target, block, resolved, case_file);
+  if (name == "roll_period") return roll_period(resolved, case_file);
   throw InputError(case_file, "solution",
                    "unknown analytical solution '" + name +
-                       "' (known: thin_plate_cantilever, hydrostatic_pressure, gravity_wave_speed, clamped_plate_static, static_structure)");
+                       "' (known: thin_plate_cantilever, hydrostatic_pressure, gravity_wave_speed, clamped_plate_static, sloshing_first_mode, roll_period, static_structure)");
 }
 
 }  // namespace mpsfem::validation

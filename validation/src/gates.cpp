@@ -65,6 +65,10 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
     set_relative(tail_mean(d, 1.0), reference_scalar("value"));
   } else if (m.kind == "max") {
     res.value = peak(d);
+  } else if (m.kind == "max_abs") {
+    TimeSeries a = d;
+    for (auto& y : a.y) y = std::abs(y);
+    res.value = peak(a);
   } else if (m.kind == "max_over_reference") {
     if (const auto v = reference_scalar("value")) res.value = peak(d) / *v;
   } else if (m.kind == "range") {

@@ -24,6 +24,7 @@ std::string MetricSpec::definition() const {
   if (kind == "tail_mean") return "mean of '" + probe + "' over the last " + std::to_string(tail_fraction) + " of the run";
   if (kind == "mean_rel_error") return "|mean of '" + probe + "' over the window - ref| / |ref|";
   if (kind == "max") return "max of '" + probe + "' over the window";
+  if (kind == "max_abs") return "max of |'" + probe + "'| over the window";
   if (kind == "max_over_reference") return "max of '" + probe + "' over the window / ref";
   if (kind == "range") return "max - min of '" + probe + "' over the window";
   if (kind == "arrival_time_error")
@@ -50,7 +51,7 @@ std::string MetricSpec::definition() const {
 const std::vector<std::string>& metric_kinds() {
   static const std::vector<std::string> kinds{
       "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
-      "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_over_reference", "range",
+      "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_abs", "max_over_reference", "range",
       "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
       "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth"};
   return kinds;
@@ -121,7 +122,7 @@ Plan Plan::read(Section v) {
       m.kind = s.text("kind", {}, metric_kinds());
       m.probe = s.text("probe");
       const bool needs_reference =
-          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "range" && m.kind != "peak_time" &&
+          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "max_abs" && m.kind != "range" && m.kind != "peak_time" &&
           m.kind != "count_per_step" && m.kind != "first_crossing_time" && m.kind != "tail_growth";
       m.reference = s.text("reference", needs_reference ? std::nullopt : std::optional<std::string>(""));
       if (m.kind == "band_fraction") m.reference_upper = s.text("reference_upper");

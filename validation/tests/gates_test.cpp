@@ -39,6 +39,13 @@ TEST(ValidationGates, LimitPassesAtTheBoundaryAndFailsAboveIt) {
   EXPECT_DOUBLE_EQ(r.value, 2.0);
 }
 
+TEST(ValidationGates, MaxAbsTakesTheLargestMagnitudeOfEitherSign) {
+  const TimeSeries dip{{0, 1, 2, 3}, {0.5, -3.0, 1.0, 0.0}};
+  EXPECT_DOUBLE_EQ(evaluate(spec("max_abs"), &dip, {}, {}).value, 3.0);
+  EXPECT_DOUBLE_EQ(evaluate(spec("max"), &dip, {}, {}).value, 1.0);
+  EXPECT_FALSE(evaluate(spec("max_abs", 2.9), &dip, {}, {}).pass);
+}
+
 TEST(ValidationGates, RangeIsInclusiveAndAMetricWithoutGateIsReported) {
   auto m = spec("max");
   m.range = std::make_pair(2.0, 3.0);
