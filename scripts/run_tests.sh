@@ -7,5 +7,8 @@ source "$ROOT/scripts/setup.sh"
 cd "$BUILD"
 # ctest runs one test per core: one OpenMP thread each, so that two tests' threads never contend
 # for the same core (OpenMP barriers with a descheduled thread cost 10x; README "Measured").
+# (GNU nproc honours OMP_NUM_THREADS: asked after the export it said 1, and ctest ran every test
+# one after another. The cores are counted without the OpenMP variables.)
+JOBS="$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)"
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
-ctest -L "unit|acceptance" --output-on-failure -j"$(nproc)" --timeout 1800
+ctest -L "unit|acceptance" --output-on-failure -j"$JOBS" --timeout 1800

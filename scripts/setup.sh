@@ -24,7 +24,7 @@ mkdir -p "$BUILD"
 # /usr/bin/python3 is the interpreter that sees Debian's numpy/matplotlib; `python3` on PATH may not.
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DMPSFEM_PYTHON=/usr/bin/python3 > "$BUILD/configure.log" 2>&1 \
   || { cat "$BUILD/configure.log"; exit 1; }
-cmake --build "$BUILD" -j"$(nproc)" 2>&1 | grep -E "error|warning: unused|Linking CXX executable" || true
+cmake --build "$BUILD" -j"$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)" 2>&1 | grep -E "error|warning: unused|Linking CXX executable" || true
 test -x "$BUILD/app/mpsfem" || { echo "build failed"; cmake --build "$BUILD" -j1 2>&1 | tail -40; exit 1; }
 
 # Public reference curves live outside the repository (../shared/reference_data); CI passes the path.
