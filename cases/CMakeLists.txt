@@ -45,6 +45,29 @@ add_test(NAME stability.liao_2d
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(stability.liao_2d PROPERTIES LABELS acceptance)
 
+# sloshing_baffle and the two verification cases of its rolling tank (issue #14), which live in
+# its folder: the case's ci tier (both fillings, to 1 s) and the verification cases are acceptance
+# tests; slow_roll is pending (its spurious-speed gate fails, README).
+set(slosh ${CMAKE_CURRENT_SOURCE_DIR}/sloshing_baffle)
+foreach(entry "sloshing_baffle=${slosh}" "free_sloshing=${slosh}/verification/free_sloshing"
+              "slow_roll=${slosh}/verification/slow_roll")
+  string(REPLACE "=" ";" pair "${entry}")
+  list(GET pair 0 name)
+  list(GET pair 1 dir)
+  foreach(tier ci full)
+    add_test(NAME ${tier}.${name}
+             COMMAND mpsfem validate ${dir} --tier ${tier} --out ${PROJECT_BINARY_DIR}/validation/${name}-${tier}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    if(tier STREQUAL "full")
+      set_tests_properties(${tier}.${name} PROPERTIES LABELS full)
+    elseif(name STREQUAL "slow_roll")
+      set_tests_properties(${tier}.${name} PROPERTIES LABELS pending)
+    else()
+      set_tests_properties(${tier}.${name} PROPERTIES LABELS acceptance)
+    endif()
+  endforeach()
+endforeach()
+
 # Bad input: exit code 2, a message naming file, key and problem, and no output directory.
 function(mpsfem_input_error_test name regex)
   set(out ${PROJECT_BINARY_DIR}/input_errors/${name})
@@ -74,6 +97,9 @@ mpsfem_input_error_test(check_unknown_structure "key 'checks.no_fluid_in_gate.st
 mpsfem_input_error_test(wall_function_without_viscosity "key 'fluid.wall_function': needs kinematic_viscosity > 0"
                         run ${CMAKE_CURRENT_SOURCE_DIR}/dam_break --set fluid.wall_function=true --set "fluid.kinematic_viscosity=0 m^2/s")
 mpsfem_input_error_test(missing_case "case file not found" run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_case)
+mpsfem_input_error_test(frame_unknown_kind "key 'frame.kind': .*sine" run ${slosh} --set frame.kind=\"spin\")
+mpsfem_input_error_test(frame_table_missing "key 'frame.file'" run ${slosh}
+                        --set frame.kind=\"table\" --set frame.file=\"sloshing_baffle/no_such_roll.csv\")
 
 # Ctrl-C and kill -9 mid-run: the results file stays readable up to the last flush.
 foreach(sig INT KILL)

@@ -40,7 +40,10 @@ template <int dim>
 std::shared_ptr<const RotatingFrame<dim>> read_frame(Section root, const Vec<dim>& gravity) {
   auto f = root.optional_section("frame");
   if (!f) return nullptr;
-  if (!f->flag("enabled", true)) return nullptr;
+  if (!f->flag("enabled", true)) {  // kept in the case file, off (e.g. the same tank at rest)
+    root.skip("frame");
+    return nullptr;
+  }
   const std::string kind = f->text("kind", {}, {"sine", "raised_cosine", "table"});
   Vec<dim> centre;
   const auto c = f->quantities("centre", "m", dim);
@@ -52,6 +55,9 @@ std::shared_ptr<const RotatingFrame<dim>> read_frame(Section root, const Vec<dim
     if (kind == "sine") law = std::make_shared<SineRoll>(theta0, w);
     else law = std::make_shared<RaisedCosineRoll>(theta0, w);
   } else {
+    // A case whose variant swaps its sine for the measured roll keeps the sine's keys: unused here.
+    if (f->has("amplitude")) f->skip("amplitude");
+    if (f->has("frequency")) f->skip("frequency");
     const auto path = f->reference_file("file");
     TimeSeries th = read_curve(path.string(), 0, 1, 1.0, 1.0, "roll table");
     if (th.size() < 3) f->fail("file", path.string() + ": a roll table needs at least 3 rows");

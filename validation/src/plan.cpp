@@ -1,5 +1,7 @@
 #include "validation/src/plan.hpp"
 
+#include "core/units.hpp"
+
 #include <algorithm>
 
 #include <sstream>
@@ -252,6 +254,26 @@ Plan Plan::read(Section v) {
         if (!plan.reference(r)) s.fail("references", "no reference named '" + r + "'");
       plan.figures.push_back(f);
     }
+  }
+  if (auto pt = v.optional_section("parameter_table")) {
+    ParameterTableSpec t;
+    t.table = pt->text("table");
+    t.paper = pt->existing_file("paper").string();
+    t.columns = pt->text_list("columns");
+    for (const auto& c : t.columns)
+      if (!is_run(c)) pt->fail("columns", "no variant named '" + c + no_variant);
+    // rows: quantity = "key" or "key [unit]" (the value shown in that unit)
+    auto rows = pt->section("rows");
+    for (const auto& q : rows.value_keys()) {
+      std::string key = rows.text(q), unit;
+      if (const auto b = key.find(" ["); b != std::string::npos && key.back() == ']') {
+        unit = key.substr(b + 2, key.size() - b - 3);
+        key = key.substr(0, b);
+        if (!parse_unit(unit)) rows.fail(q, "unknown unit '" + unit + "'");
+      }
+      t.rows.push_back({q, key, unit});
+    }
+    plan.parameter_table = t;
   }
   if (auto ss = v.optional_section("snapshots")) {
     for (const auto& name : ss->table_keys()) {

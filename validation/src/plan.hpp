@@ -97,7 +97,22 @@ struct FigureSpec {
   double y_scale = 1.0;
 };
 
+/// [validation.parameter_table]: a paper's parameter table (e.g. Table 4) beside the resolved
+/// parameters of the runs that stand for its columns.
+struct ParameterTableSpec {
+  std::string table;                 // [<table>] of the paper's file
+  std::string paper;                 // that file (reference_data/paper_tables.toml)
+  std::vector<std::string> columns;  // run names, in the paper's column order
+  // rows: the paper's quantity, our key ("fluid.density", "@fluid_particles", "@structure_elements")
+  // and the unit shown ("" = SI)
+  struct Row {
+    std::string quantity, key, unit;
+  };
+  std::vector<Row> rows;
+};
+
 struct Plan {
+  std::optional<ParameterTableSpec> parameter_table;
   std::vector<ReferenceSpec> references;
   std::vector<MetricSpec> metrics;
   std::optional<ConvergenceSpec> convergence;

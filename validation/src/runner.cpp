@@ -310,6 +310,54 @@ toml::array to_array(const std::vector<double>& v) {
   return a;
 }
 
+void write_text(const fs::path& p, const std::string& text);
+
+// A paper's parameter table beside the resolved parameters of the runs standing for its columns;
+// also written to <out>/<table>.md.
+std::string parameter_table(const ParameterTableSpec& spec, const std::vector<Run>& runs, const fs::path& out_dir) {
+  toml::table paper;
+  try {
+    paper = toml::parse_file(spec.paper);
+  } catch (const toml::parse_error& e) {
+    throw InputError(spec.paper, "", std::string("cannot read the paper's table: ") + std::string(e.description()));
+  }
+  const toml::table* t = paper[spec.table].as_table();
+  if (!t) throw InputError(spec.paper, spec.table, "no such table");
+  std::ostringstream os;
+  os << "\n### " << (*t)["title"].value_or(spec.table) << " (paper) beside this run's resolved parameters\n\n| quantity |";
+  for (const auto& c : spec.columns) os << " paper (" << c << ") | here (" << c << ") |";
+  os << "\n|---|";
+  for (std::size_t k = 0; k < spec.columns.size(); ++k) os << "---|---|";
+  os << "\n";
+  for (const auto& row : spec.rows) {
+    os << "| " << row.quantity << (row.unit.empty() ? "" : " [" + row.unit + "]") << " |";
+    const toml::array* pv = (*t)[row.quantity].as_array();
+    for (std::size_t k = 0; k < spec.columns.size(); ++k) {
+      std::ostringstream pcell;
+      if (pv && k < pv->size()) {
+        if (auto d = pv->get(k)->value<double>()) pcell << *d;
+        else if (auto str = pv->get(k)->value<std::string>()) pcell << *str;
+      }
+      std::string here = "-";
+      for (const auto& r : runs) {
+        if (r.name != spec.columns[k] || !r.file) continue;
+        std::ostringstream h;
+        if (row.key == "@fluid_particles") h << r.result.size.fluid_particles;
+        else if (row.key == "@structure_elements") h << r.result.size.structure_elements;
+        else if (auto v = r.file->resolved().at_path(row.key); v.is_number())
+          h << *v.value<double>() / (row.unit.empty() ? 1.0 : parse_unit(row.unit)->to_si);
+        else if (auto str = v.value<std::string>()) h << *str;
+        else h << "(not set)";
+        here = h.str();
+      }
+      os << " " << (pcell.str().empty() ? "-" : pcell.str()) << " | " << here << " |";
+    }
+    os << "\n";
+  }
+  write_text(out_dir / (spec.table + ".md"), os.str());
+  return os.str();
+}
+
 toml::table run_json(const Run& r) {
   toml::table t = r.summary_known ? run_summary(r.result) : toml::table{{"summary", "unknown"}};
   t.insert("label", r.label);
@@ -705,6 +753,7 @@ int validate(const ValidateOptions& o) {
     table << "| " << r.name << " | " << count_text(r.result.steps, r) << " | " << count_text(r.result.size.structure_nodes, r) << " | "
           << count_text(r.result.size.fluid_particles, r) << " | " << fmt(r.result.wall_time_s) << note << " |\n";
   }
+  if (plan.parameter_table) table << parameter_table(*plan.parameter_table, runs, o.out_dir);
   write_text(o.out_dir / "metrics.md", table.str());
   std::cout << table.str() << "\n";
   for (const auto& f : plan.figures) std::cout << "plot: " << (o.out_dir / (f.name + ".png")).string() << "\n";
