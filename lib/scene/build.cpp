@@ -23,6 +23,8 @@ TimeControl read_time(Section t, bool has_fluid) {
     c.dt = t.quantity("dt", "s", {}, Range::positive());
     if (c.dt > c.end) t.fail("dt", "time step larger than the run");
     c.dt_max = c.dt;
+    // a tier that fixes the step of a case with a Courant-limited one leaves its ceiling unused
+    if (has_fluid && t.has("dt_max")) t.skip("dt_max");
   } else {
     c.dt_max = t.quantity("dt_max", "s", {}, Range::positive());
   }

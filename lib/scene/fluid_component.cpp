@@ -1,6 +1,7 @@
 #include "scene/fluid_component.hpp"
 
 #include <cmath>
+#include <iostream>
 
 #include "core/curve_file.hpp"
 #include "mps/amg_solver.hpp"
@@ -185,6 +186,18 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
     auto b = blocks.section(name);
     Vec<dim> lo, hi;
     read_box<dim>(b, lo, hi);
+    // The lattice fills the box from its min corner with round(side / dp) particles: a horizontal
+    // side that is no whole number of dp leaves its last particles more or less than dp/2 from the
+    // max face. Against a wall that is a gap or an overlap, and the first steps' pressure throws
+    // particles about (sloshing_baffle at dp = 2 mm: one through the tank's wall in 18 ms). Said,
+    // not refused (the top, usually a free surface, is not checked).
+    for (int d = 0; d + 1 < dim; ++d) {
+      const double n = (hi[d] - lo[d]) / p.dp, gap = n - (std::round(n) - 0.5);
+      if (std::abs(gap - 0.5) > 0.01)
+        std::cerr << "warning: [" << b.path() << "]: the block is " << n << " dp along axis " << d
+                  << ": its last particles lie " << gap << " dp (not 0.5) from its max face; a wall there sees a "
+                  << (gap > 0.5 ? "gap" : "particle too close") << "\n";
+    }
     if (b.has("surface_amplitude") || b.has("surface_wavelength")) {
       // An initial standing wave on the block's top: y = max_y + a cos(2 pi (x - min_x) / lambda),
       // particles kept where their centre lies below it (lambda = twice the tank's length: the first
