@@ -180,6 +180,16 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
       os << e.what() << " [coupling '" << c.name << "': sub-iteration " << k << " of step " << fluid_n.step + 1
          << "; |r|/|d - d_n| before it:";
       for (double h : history) os << " " << h;
+      if (dynamic_cast<const fem::InvertedElement*>(&e)) {
+        // where the load that folded it sat: the largest external nodal force of the step
+        const Eigen::VectorXd f = s.external_force();
+        int worst = 0;
+        double fmax = 0;
+        for (int n = 0; n < s.num_nodes(); ++n)
+          if (const double a = f.template segment<dim>(dim * n).norm(); a > fmax) fmax = a, worst = n;
+        os << "; largest nodal load " << fmax << (dim == 2 ? " N/m" : " N") << " at node " << worst << " (X = "
+           << s.reference_position(worst).transpose() << " m), total " << c.audit.nodal_total.transpose();
+      }
       os << "]";
       throw NumericalError(os.str());
     }
