@@ -37,8 +37,8 @@ endforeach()
 # liao_2d (pending: its ci tier fails the peak-time and halved-step gates, README "Measured"): the
 # coupled dam break through the first impact and the plate's first peak (0.31 s at ci), every
 # invariant asserted after every step (no fluid inside the plate, none leaving the tank, PPE and
-# Newton converged, no NaN). To 0.32 s: past it the scheme needs step halvings (from 0.36 s at
-# ci), which the ci tier's own gate counts. ~1.5 k steps, minutes on one core.
+# Newton converged, no NaN). To 0.32 s, to keep CI short (~1.5 k steps, minutes on one core); the
+# ci tier's own gates count halvings to 0.45 s (0.03 % since session 9's Newmark gamma = 0.55).
 add_test(NAME stability.liao_2d
          COMMAND mpsfem run ${CMAKE_CURRENT_SOURCE_DIR}/liao_2d --tier ci --set "time.end=0.32 s"
                  --out ${PROJECT_BINARY_DIR}/stability/liao_2d
