@@ -62,24 +62,23 @@ Vec<dim> RotatingFrame<dim>::body_acceleration(const Vec<dim>& x, const Vec<dim>
   return body_acceleration(law_->at(t), x, v, with_gravity);
 }
 
-template <int dim> Vec<dim> RotatingFrame<dim>::to_world(const Vec<dim>& x, double t) const {
+// x turned by `angle` about the centre, in the plane of the rotation
+template <int dim> Vec<dim> RotatingFrame<dim>::rotated(const Vec<dim>& x, double angle) const {
   constexpr int a = 0, b = dim - 1;
-  const double th = law_->at(t).angle, c = std::cos(th), s = std::sin(th);
-  Vec<dim> y = x;
+  const double c = std::cos(angle), s = std::sin(angle);
   const double ra = x[a] - centre_[a], rb = x[b] - centre_[b];
+  Vec<dim> y = x;
   y[a] = centre_[a] + c * ra - s * rb;
   y[b] = centre_[b] + s * ra + c * rb;
   return y;
 }
 
+template <int dim> Vec<dim> RotatingFrame<dim>::to_world(const Vec<dim>& x, double t) const {
+  return rotated(x, law_->at(t).angle);
+}
+
 template <int dim> Vec<dim> RotatingFrame<dim>::to_frame(const Vec<dim>& x, double t) const {
-  constexpr int a = 0, b = dim - 1;
-  const double th = law_->at(t).angle, c = std::cos(th), s = std::sin(th);
-  Vec<dim> y = x;
-  const double ra = x[a] - centre_[a], rb = x[b] - centre_[b];
-  y[a] = centre_[a] + c * ra + s * rb;
-  y[b] = centre_[b] - s * ra + c * rb;
-  return y;
+  return rotated(x, -law_->at(t).angle);
 }
 
 template class RotatingFrame<2>;

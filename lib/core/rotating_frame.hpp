@@ -78,6 +78,8 @@ public:
   Vec<dim> to_frame(const Vec<dim>& x_world, double t) const;
 
 private:
+  Vec<dim> rotated(const Vec<dim>& x, double angle) const;
+
   std::shared_ptr<const RollLaw> law_;
   Vec<dim> centre_, gravity_;
 };

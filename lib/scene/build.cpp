@@ -47,9 +47,7 @@ std::shared_ptr<const RotatingFrame<dim>> read_frame(Section root, const Vec<dim
     return nullptr;
   }
   const std::string kind = f->text("kind", {}, {"sine", "raised_cosine", "table"});
-  Vec<dim> centre;
-  const auto c = f->quantities("centre", "m", dim);
-  for (int d = 0; d < dim; ++d) centre[d] = c[d];
+  const Vec<dim> centre = vec_of<dim>(*f, "centre", "m");
   std::shared_ptr<const RollLaw> law;
   if (kind == "sine" || kind == "raised_cosine") {
     const double theta0 = f->quantity("amplitude", "rad", {}, Range::any());
@@ -103,9 +101,7 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
       // atan((h_right - h_left) / (x_right - x_left)) in the tank; frame = "world" adds the roll angle,
       // so a surface that stays level in the world reads 0 (positive: rising to the right).
       if (!fluid) p.fail("kind", "a surface_slope probe needs a [fluid]");
-      const auto l = p.quantities("left", "m", dim), r = p.quantities("right", "m", dim);
-      Vec<dim> left, right;
-      for (int d = 0; d < dim; ++d) left[d] = l[d], right[d] = r[d];
+      const Vec<dim> left = vec_of<dim>(p, "left", "m"), right = vec_of<dim>(p, "right", "m");
       if (!(right[0] > left[0])) p.fail("right", "must lie to the right of `left` (larger x)");
       const bool world = p.text("frame", std::string("tank"), {"tank", "world"}) == "world";
       if (world && !frame) p.fail("frame", "\"world\" needs a [frame] (without one the tank is the world)");

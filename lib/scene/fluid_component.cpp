@@ -11,14 +11,6 @@ namespace mpsfem::scene {
 namespace {
 
 template <int dim>
-Vec<dim> vec_of(Section& s, const std::string& key, const std::string& unit) {
-  const auto v = s.quantities(key, unit, dim);
-  Vec<dim> out;
-  for (int d = 0; d < dim; ++d) out[d] = v[d];
-  return out;
-}
-
-template <int dim>
 void read_box(Section& s, Vec<dim>& lo, Vec<dim>& hi) {
   lo = vec_of<dim>(s, "min", "m");
   hi = vec_of<dim>(s, "max", "m");
