@@ -88,7 +88,27 @@ template <int dim> void Fluid<dim>::add_pair_filter(std::shared_ptr<PairFilter<d
 template <int dim> void Fluid<dim>::search() {
   {
     auto s = timer_.scope(stage_id_[static_cast<int>(Stage::neighbour_search)]);
-    nb_.build(p_.position, prm_.re_density * prm_.dp, prm_.re_laplacian * prm_.dp);
+    const double rs = prm_.re_density * prm_.dp, rl = prm_.re_laplacian * prm_.dp;
+    const StepKey now{time_, 0, step_};
+    if (!(prm_.search_skin > 0) || !(saved_at_ == now)) {
+      nb_.build(p_.position, rs, rl);
+    } else {
+      const double skin = prm_.search_skin * prm_.dp;
+      bool valid = super_at_ == now && super_x_.size() == p_.size();
+      if (valid) {
+        double moved2 = 0;
+        const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+        for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, (p_.position[i] - super_x_[i]).squaredNorm());
+        valid = moved2 < 0.25 * skin * skin;
+      }
+      if (!valid) {
+        super_.build(p_.position, rs, rl + skin);
+        super_x_ = p_.position;
+        super_at_ = now;
+      }
+      nb_.build_from(super_, p_.position, rs, rl);
+    }
   }
   if (filters_.empty()) return;
   auto s = timer_.scope(stage_id_[static_cast<int>(Stage::pair_filter)]);
@@ -179,6 +199,7 @@ template <int dim> void Fluid<dim>::initialise() {
 
 template <int dim> void Fluid<dim>::save_state(State& s) {
   if (!initialised_) initialise();
+  saved_at_ = {time_, 0, step_};  // this step may be taken again: its searches keep a superset
   s.particles = p_;  // copy-assignment: reuses s's buffers from the previous step
   s.neighbors = nb_;
   s.ppe_solution = x_solve_;
@@ -402,8 +423,13 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
   {
     auto s = scope(Stage::ppe_assembly);
     ppe_.assemble(c, p_, prm_, dt, lc_.n0_density, frame_ ? &body_ : nullptr);
-    if (prm_.ppe_warm_start) ppe_.guess_from(p_, x_solve_);
-    else std::fill(x_solve_.begin(), x_solve_.end(), 0.0);
+    const StepKey key{time_, dt, step_};
+    if (prm_.ppe_warm_start && prm_.ppe_retry_guess && key == last_solution_key_)
+      ppe_.guess_from_solution(p_, last_solution_, x_solve_);
+    else if (prm_.ppe_warm_start)
+      ppe_.guess_from(p_, x_solve_);
+    else
+      std::fill(x_solve_.begin(), x_solve_.end(), 0.0);
   }
   {
     auto s = scope(Stage::ppe_solve);
@@ -418,6 +444,7 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
       throw NumericalError(m.str());
     }
     ppe_.scatter(x_solve_, p_);
+    if (prm_.ppe_retry_guess) last_solution_ = x_solve_, last_solution_key_ = {time_, dt, step_};
     solved_boundary_pressure_.assign(p_.pressure.begin(), p_.pressure.begin() + static_cast<std::ptrdiff_t>(b));
   }
   {

@@ -49,6 +49,11 @@
 //    Debian's hypre is not built with OpenMP, so the AMG solve does not speed up with threads.
 //    Earlier (5 mm, 2 threads, Jacobi-PCG 14 ms/step): Eigen CG-Jacobi 22, Eigen CG-IC 52,
 //    CHOLMOD 203 ms/step.
+//  - Retried steps: a coupling sub-iteration restores the state at n and steps again with the
+//    interface at a new trial. Its PPE starts from the previous try's solution (ppe_retry_guess),
+//    which differs from this try's by the trial's effect only, instead of from the pressure at n;
+//    its neighbour lists are filtered from a superset of radius r_e + search_skin built by the
+//    step's first try (NeighborSearch::build_from), while no particle has moved half the skin.
 //  - the collision model is off by default; with the defaults above still water is stable
 //    without it (test_mps_still_water.cpp).
 #include <array>
@@ -186,6 +191,8 @@ public:
   const LatticeConstants<dim>& constants() const { return lc_; }
   const StageTimer& timer() const { return timer_; }
   const NeighborSearch<dim>& neighbors() const { return nb_; }
+  /// The last assembled PPE system (rows, nonzeros), for cost figures.
+  const CsrSystem& ppe_system() const { return ppe_.system(); }
 
   // --- probes
   double water_level_at(const Vec<dim>& base) const;  // see probes.hpp
@@ -211,6 +218,19 @@ private:
   std::vector<Vec<dim>> work_;           // viscous acceleration / collision velocity change
   std::vector<double> x_solve_;
   std::vector<double> solved_boundary_pressure_;  // boundary particles' PPE pressure before the clamp
+  // The last solved PPE solution and the step it solved (time, step count, dt before the step):
+  // a retry of that step starts from it (Parameters::ppe_retry_guess).
+  std::vector<double> last_solution_;
+  struct StepKey {
+    double time = -1, dt = 0;
+    long step = -1;
+    bool operator==(const StepKey&) const = default;
+  } last_solution_key_;
+  // Retried steps' neighbour superset (Parameters::search_skin): the step whose start was saved
+  // last, the step the superset belongs to, and the positions it was built at.
+  StepKey saved_at_, super_at_;
+  NeighborSearch<dim> super_;
+  std::vector<Vec<dim>> super_x_;
   std::vector<std::uint32_t> order_;
   std::vector<std::uint64_t> keys_;
   typename Particles<dim>::Scratch scratch_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.hpp"
@@ -105,6 +106,44 @@ void NeighborSearch<dim>::build(const std::vector<Vec<dim>>& x, double r_small, 
     }
     if (max_count <= capacity_) break;
     capacity_ = max_count + max_count / 4;  // grow and redo (rare: only under strong compression)
+  }
+  built_ = true;
+}
+
+template <int dim>
+void NeighborSearch<dim>::build_from(const NeighborSearch& super, const std::vector<Vec<dim>>& x, double r_small,
+                                     double r_large) {
+  const std::size_t n = x.size();
+  if (super.size() != n || !super.built_ || r_large > super.radius())
+    throw std::logic_error("NeighborSearch::build_from: the superset is not of these particles or too small");
+  cell_ = super.cell_, origin_ = super.origin_;  // cell_key() answers with the superset's grid
+  std::copy(std::begin(super.ncell_), std::end(super.ncell_), std::begin(ncell_));
+  r_small2_ = r_small * r_small;
+  r_large2_ = r_large * r_large;
+  capacity_ = super.capacity_;  // a subset: never more neighbours than the superset's
+  list_.resize(n * capacity_);
+  n_small_.resize(n);
+  n_large_.resize(n);
+  const int nthreads = omp_get_max_threads();
+  if (static_cast<int>(tail_.size()) < nthreads) tail_.resize(nthreads);
+  for (auto& t : tail_) t.resize(capacity_);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t* in = super.neighbors(i);
+    std::uint32_t* out = list_.data() + i * capacity_;
+    std::uint32_t* tail = tail_[omp_get_thread_num()].data();
+    const Vec<dim> xi = x[i];
+    int ns = 0, nt = 0;
+    for (int k = 0; k < super.n_large_[i]; ++k) {
+      const std::uint32_t j = in[k];
+      const double r2 = (x[j] - xi).squaredNorm();
+      if (r2 >= r_large2_) continue;
+      if (r2 < r_small2_) out[ns++] = j;
+      else tail[nt++] = j;
+    }
+    std::copy(tail, tail + nt, out + ns);
+    n_small_[i] = ns;
+    n_large_[i] = ns + nt;
   }
   built_ = true;
 }

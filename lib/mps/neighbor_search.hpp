@@ -3,6 +3,7 @@
 // into cells, then each particle scans its 3^dim surrounding cells (OpenMP over particles).
 // Result: per particle a padded list of neighbours within r_large (i itself excluded), those
 // within r_small first, so that the number-density/gradient operators read only that prefix.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +15,13 @@ template <int dim> class NeighborSearch {
 public:
   /// Rebuilds all lists for positions x; r_small <= r_large [m].
   void build(const std::vector<Vec<dim>>& x, double r_small, double r_large);
+  /// The same lists from a superset: `super` built with a radius R >= r_large at positions from
+  /// which no particle of x has moved by more than (R - r_large) / 2 (the caller checks), so that
+  /// every pair now within r_large is in it. Only the distances of listed pairs are computed.
+  /// The order within a list is super's (not a fresh build's): sums over neighbours may differ
+  /// from build()'s in the last bits.
+  void build_from(const NeighborSearch& super, const std::vector<Vec<dim>>& x, double r_small, double r_large);
+  double radius() const { return std::sqrt(r_large2_); }
 
   const std::uint32_t* neighbors(std::size_t i) const { return list_.data() + i * capacity_; }
   int count_small(std::size_t i) const { return n_small_[i]; }  // within r_small

@@ -140,6 +140,11 @@ template <int dim> struct Parameters {
   double ppe_tolerance = 1.0e-8;   // relative residual |b - A p| / |b| [-]
   int ppe_max_iterations = 5000;   // not converged after this many -> NumericalError
   bool ppe_warm_start = true;      // previous pressure as the initial guess
+  /// A step taken again from the same state (a coupling sub-iteration, restore_state then step
+  /// with the same dt) starts its PPE solve from the last try's solution instead of the step-n
+  /// pressure: the tries differ by the interface trial only. The answer is the same to the solver's
+  /// tolerance; the saving is in PCG iterations (lib/mps/fluid.hpp "Retried steps").
+  bool ppe_retry_guess = true;
   AmgOptions amg;  // PpeSolver::amg only
 
   // --- time step: fixed if dt_fixed > 0, else min(dt_max, courant dp / u_max)
@@ -153,6 +158,12 @@ template <int dim> struct Parameters {
   double collision_restitution = 0.2;  // coefficient of restitution [-]
 
   // --- housekeeping
+  /// A step whose start was saved (save_state: a coupling's sub-iterations may take it again)
+  /// builds its neighbour lists from a superset of radius r_e + search_skin dp, kept for the
+  /// step's later tries while no particle has moved more than half the skin from where the
+  /// superset was built (the tries differ by the interface trial: micrometres). 0: every try
+  /// searches afresh. [dp]
+  double search_skin = 0.1;
   int reorder_interval = 50;  // re-sort fluid particles by cell every this many steps (0: never)
 
   // --- health checks

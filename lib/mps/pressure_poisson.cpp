@@ -56,10 +56,15 @@ void PressurePoisson<dim>::assemble(const OperatorContext<dim>& c, const Particl
     const std::uint32_t* nb = c.nb.neighbors(i);
     int m = 1;
     double diag = diag_shift, neumann = 0;
+    double nl = 0;              // the Laplacian number density of i (for ppe_air_neighbours)
+    bool near_surface = false;  // a surface particle among i's neighbours
     for (int k = 0; k < c.nb.count_large(i); ++k) {
       const std::uint32_t j = nb[k];
       const Vec<dim> rij = c.x[j] - c.x[i];
-      const double w = a * c.w_large(rij.norm());
+      const double wl = c.w_large(rij.norm());
+      const double w = a * wl;
+      nl += wl;
+      near_surface = near_surface || surf[j];
       if (unknown_[j] < 0) {  // ghost, or wall when extrapolated
         // Ghost as a hydrostatic mirror of i: p_j - p_i = rho g.(x_j - x_i), a known term (wall
         // Neumann condition dp/dn = rho g.n). Keeps A symmetric, and a hydrostatic field is an
@@ -76,13 +81,6 @@ void PressurePoisson<dim>::assemble(const OperatorContext<dim>& c, const Particl
     if (prm.ppe_air_neighbours && type[i] == ParticleType::fluid) {
       // Near a free surface the missing neighbours are air at p = 0 (Dirichlet), not zero flux:
       // their share of n0_lap goes on the diagonal (Parameters::ppe_air_neighbours).
-      double nl = 0;
-      bool near_surface = false;
-      for (int k = 0; k < c.nb.count_large(i); ++k) {
-        const std::uint32_t j = nb[k];
-        nl += c.w_large((c.x[j] - c.x[i]).norm());
-        near_surface = near_surface || surf[j];
-      }
       if (near_surface && nl < c.n0_large) diag += a * (c.n0_large - nl);
     }
     col[0] = r, val[0] = diag;
@@ -107,6 +105,14 @@ void PressurePoisson<dim>::assemble(const OperatorContext<dim>& c, const Particl
 template <int dim> void PressurePoisson<dim>::guess_from(const Particles<dim>& p, std::vector<double>& x) const {
   x.resize(sys_.n);
   for (int r = 0; r < sys_.n; ++r) x[r] = p.surface[particle_[r]] ? 0.0 : p.pressure[particle_[r]];
+}
+
+template <int dim>
+void PressurePoisson<dim>::guess_from_solution(const Particles<dim>& p, const std::vector<double>& previous,
+                                               std::vector<double>& x) const {
+  if (previous.size() != static_cast<std::size_t>(sys_.n)) return guess_from(p, x);
+  x.resize(sys_.n);
+  for (int r = 0; r < sys_.n; ++r) x[r] = p.surface[particle_[r]] ? 0.0 : previous[r];
 }
 
 template <int dim> void PressurePoisson<dim>::scatter(const std::vector<double>& x, Particles<dim>& p) const {

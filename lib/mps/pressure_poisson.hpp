@@ -28,6 +28,8 @@ public:
   const CsrSystem& system() const { return sys_; }
   /// Initial guess from the particles' current pressure (0 on surface rows).
   void guess_from(const Particles<dim>& p, std::vector<double>& x) const;
+  /// The same from a previous solution of this system's rows (a retried step), surface rows 0.
+  void guess_from_solution(const Particles<dim>& p, const std::vector<double>& previous, std::vector<double>& x) const;
   /// Writes the solution to the particles' pressure.
   void scatter(const std::vector<double>& x, Particles<dim>& p) const;
   const std::vector<std::uint32_t>& particle_of_unknown() const { return particle_; }

@@ -143,6 +143,8 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
   p.ppe_tolerance = f.quantity("ppe_tolerance", "1", p.ppe_tolerance, Range::open(0.0, 1.0));
   p.ppe_max_iterations = static_cast<int>(f.integer("ppe_max_iterations", p.ppe_max_iterations, Range::closed(1, 1e7)));
   p.ppe_warm_start = f.flag("ppe_warm_start", p.ppe_warm_start);
+  p.ppe_retry_guess = f.flag("ppe_retry_guess", p.ppe_retry_guess);
+  p.search_skin = f.quantity("search_skin", "1", p.search_skin, Range::closed(0.0, 1.0));
   p.courant = f.quantity("courant", "1", p.courant, Range{0.0, 1.0, false, true});
   p.collision = f.flag("collision", p.collision);
   p.collision_distance = f.quantity("collision_distance", "1", p.collision_distance, Range::open(0.0, 1.0));
