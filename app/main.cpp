@@ -43,8 +43,15 @@ void print_stage_table(const scene::RunResult& r) {
   for (const auto& s : r.stages)
     std::cout << "| " << s.name << " | " << s.seconds << " | " << (total > 0 ? 100.0 * s.seconds / total : 0.0)
               << " % |\n";
-  std::cout << "\nsteps " << r.steps << ", wall time " << r.wall_time_s << " s, peak memory " << r.peak_memory_mib
-            << " MiB\nresults: " << r.out_dir << "/results.h5 (+ results.xdmf, probes.csv)\n";
+  std::cout << "\nsteps " << r.steps;
+  if (r.fluid_solves > r.steps && r.steps > 0)
+    std::cout << " (fluid steps solved " << r.fluid_solves << ": " << static_cast<double>(r.fluid_solves) / r.steps
+              << " per step, sub-iterations and halvings)";
+  if (r.fluid_solves > 0)
+    std::cout << ", PPE iterations " << r.ppe_iterations << " (" << static_cast<double>(r.ppe_iterations) / r.fluid_solves
+              << " per solve)";
+  std::cout << ", Newton iterations " << r.newton_iterations << ", wall time " << r.wall_time_s << " s, peak memory "
+            << r.peak_memory_mib << " MiB\nresults: " << r.out_dir << "/results.h5 (+ results.xdmf, probes.csv)\n";
 }
 
 int run_command(const std::string& case_arg, const std::string& out, const std::string& tier,
@@ -117,15 +124,16 @@ int main(int argc, char** argv) {
   recover->add_option("file", h5_file, "results.h5")->required()->check(CLI::ExistingFile);
 
   app::BenchOptions bo;
-  auto* bench = app.add_subcommand("bench", "throughput of the fluid pipeline: particle-steps/s, ms per stage, "
-                                            "PPE iterations, peak memory (a benchmark, not a test)");
+  auto* bench = app.add_subcommand("bench", "throughput of the pipeline: particle-steps/s, ms per stage, PPE (and "
+                                            "coupling sub-) iterations, peak memory, a memory-bandwidth triad (a benchmark, not a test)");
   bench->add_option("case", bo.case_arg, "case to benchmark")->default_val("cases/dam_break");
-  bench->add_option("--dp", bo.spacings, "particle spacings")->delimiter(',')->default_str("5 mm,2.5 mm,1.25 mm");
+  bench->add_option("--dp", bo.spacings, "particle spacings (\"case\": the case's own)")->delimiter(',')->default_str("5 mm,2.5 mm,1.25 mm");
   bench->add_option("--threads", bo.threads, "OpenMP thread counts")->delimiter(',')->default_str("1,2");
-  bench->add_option("--radius-laplacian", bo.laplacian_radii, "Laplacian radii r_e/dp")->delimiter(',')->default_str("4.01,3.1");
+  bench->add_option("--radius-laplacian", bo.laplacian_radii, "Laplacian radii r_e/dp (\"case\": the case's own)")->delimiter(',')->default_str("4.01,3.1");
   bench->add_option("--steps", bo.steps, "timed steps per run")->default_val(50);
   bench->add_option("--warmup", bo.warmup, "untimed steps before them")->default_val(10);
   bench->add_option("--set", bo.overrides, "override a case value: key=value");
+  bench->add_option("--tier", bo.tier, "the case's tier (default: its base)");
 
   CLI11_PARSE(app, argc, argv);
   if (bench->parsed()) return app::bench(bo);

@@ -51,6 +51,12 @@ void IqnIls::start_step() {
 
 int IqnIls::columns() const { return static_cast<int>(columns_.size()); }
 
+void IqnIls::abandon_step() {
+  while (!columns_.empty() && columns_.front().step == step_) columns_.pop_front();  // newest first
+  last_residual_.resize(0);
+  last_output_.resize(0);
+}
+
 Eigen::VectorXd IqnIls::next(const Eigen::VectorXd& trial, const Eigen::VectorXd& output) {
   const Eigen::VectorXd r = output - trial;
   if (last_residual_.size() == r.size()) {

@@ -60,6 +60,9 @@ public:
   virtual Eigen::VectorXd next(const Eigen::VectorXd& trial, const Eigen::VectorXd& output) = 0;
   /// Columns of the least-squares model in use (IQN-ILS; 0 for Aitken), for reports and tests.
   virtual int columns() const { return 0; }
+  /// The step's iterations are discarded (it failed and is taken again as halves): what they
+  /// taught must not carry over to later steps.
+  virtual void abandon_step() {}
 };
 
 class AitkenRelaxation final : public InterfaceAccelerator {
@@ -80,6 +83,7 @@ public:
   void start_step() override;
   Eigen::VectorXd next(const Eigen::VectorXd& trial, const Eigen::VectorXd& output) override;
   int columns() const override;
+  void abandon_step() override;  ///< drops this step's columns (kept otherwise with reuse_steps > 0)
 
 private:
   struct Column {

@@ -386,8 +386,15 @@ Eigen::VectorXd Structure<dim>::newmark_velocity(const Eigen::VectorXd& u_next, 
   return v_ + a6 * a_ + a7 * a;                                       // eq. 29
 }
 
+template <int dim> StepReport Structure<dim>::step(double dt) { return step_from(dt, nullptr); }
+
+template <int dim> StepReport Structure<dim>::step(double dt, const Eigen::VectorXd& start) {
+  if (start.size() != u_.size()) throw std::invalid_argument("fem: Newton start of the wrong size");
+  return step_from(dt, &start);
+}
+
 template <int dim>
-StepReport Structure<dim>::step(double dt) {
+StepReport Structure<dim>::step_from(double dt, const Eigen::VectorXd* start) {
   if (!(dt > 0)) throw std::invalid_argument("fem: time step must be positive");
   ensure_system();
   const double beta = options_.newmark_beta, gamma = options_.newmark_gamma;
@@ -403,7 +410,8 @@ StepReport Structure<dim>::step(double dt) {
   // it inverts an element (an oscillating a_n, e.g. under a staggered coupling's alternating load),
   // Newton starts from constant velocity instead, then from u_n.
   Eigen::VectorXd u = un + dt * vn + 0.5 * dt * dt * an;
-  int predictor = 0;  // 0: constant acceleration, 1: constant velocity, 2: u_n
+  if (start) u = *start;  // fixed dofs: the caller's start holds their prescribed u_n (v = a = 0)
+  int predictor = 0;  // 0: constant acceleration (or start), 1: constant velocity, 2: u_n
   Eigen::VectorXd fint;
   std::vector<double> kt;
   double last_increment = -1, last_residual = -1;

@@ -122,6 +122,12 @@ public:
   /// element/node, quantity) on non-convergence, NaN/Inf or an inverted element; the state is
   /// then left as it was before the step.
   StepReport step(double dt);
+  /// The same step with Newton started from `start` (displacements at n+1, all dofs; the fixed
+  /// dofs must hold their u_n) instead of the predictor: a coupling sub-iteration starts
+  /// from the previous try's result, which differs by the change of the load. Falls back to the
+  /// predictors where `start` inverts an element. The converged result is the same to the Newton
+  /// tolerance.
+  StepReport step(double dt, const Eigen::VectorXd& start);
   /// Static equilibrium f_int(u) = f_ext in `increments` equal load increments (Newton in each).
   StepReport solve_static(int increments = 1);
 
@@ -173,6 +179,7 @@ public:
   Eigen::SparseMatrix<double> tangent_stiffness() const;
 
 private:
+  StepReport step_from(double dt, const Eigen::VectorXd* start);  // start: null for the predictor
   // Per-node rows of dim components (shape-function gradients, nodal displacements).
   using Gradients = Eigen::Matrix<double, Eigen::Dynamic, dim, Eigen::RowMajor>;
   struct ElementData;

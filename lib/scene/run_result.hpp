@@ -24,7 +24,9 @@ struct RunResult {
   std::vector<StageTimer::Row> stages;         // wall time per stage
   RunSize size;
   long steps = 0;
-  long ppe_iterations = 0;     // summed over the steps
+  long fluid_solves = 0;       // fluid steps taken, sub-iterations and halved steps included
+  long ppe_iterations = 0;     // summed over the fluid solves
+  long ppe_rows = 0, ppe_nonzeros = 0;  // the last PPE system's size
   long newton_iterations = 0;  // summed over the steps and structures
   double simulated_time_s = 0.0;
   double wall_time_s = 0.0;

@@ -76,7 +76,7 @@ void SceneSimulation<dim>::advance(double dt) {
     for (auto& c : couplings_) c.interface->move_particles(*structures_[c.structure].model, *fluid_);
   }
   // 2. The fluid steps (its own stages are timed inside).
-  if (fluid_) ppe_iterations_ += fluid_->step(dt).ppe_iterations;
+  if (fluid_) ppe_iterations_ += fluid_->step(dt).ppe_iterations, ++fluid_solves_;
   // 3. The wall particles' pressures become nodal loads, averaged over each structure's window.
   if (!couplings_.empty()) {
     auto scope = timer_.scope(stage_interface_loads_);
@@ -107,6 +107,7 @@ void SceneSimulation<dim>::advance_subiterated(double dt, int halvings) {
   } catch (const NumericalError& e) {
     if (halvings == 0) throw;
     restore_step_start();  // saved by subiterated_step; then the step as two halves
+    accelerator_->abandon_step();
     ++c.halved_steps;
     // What failed, for the first few halvings and then every 100th (a rising count is a failure
     // of the scheme, not normal: the reason belongs in the log).
@@ -139,7 +140,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
   const auto& o = c.subiteration;
   auto& fluid_n = fluid_state_n_;  // kept between steps: their buffers are reused
   auto& structure_n = structure_state_n_;
-  Eigen::VectorXd trial, trial_velocity;
+  Eigen::VectorXd trial, trial_velocity, last_output;
   {
     auto scope = timer_.scope(stage_subiteration_);
     fluid_->save_state(fluid_n);
@@ -164,7 +165,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
         c.interface->move_particles_to(s, trial, trial_velocity, *fluid_);
       }
       // 2. The fluid steps. 3. Its loads (traction directions of the structure at n, as in CSS).
-      ppe_iterations_ += fluid_->step(dt).ppe_iterations;
+      ppe_iterations_ += fluid_->step(dt).ppe_iterations, ++fluid_solves_;
       {
         auto scope = timer_.scope(stage_interface_loads_);
         c.audit = c.interface->collect_loads(s, *fluid_, c.moment_centre);
@@ -173,7 +174,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
       // 4. The structure steps under them; its displacement is the fixed-point map's output.
       {
         auto scope = timer_.scope(stage_structure_);
-        newton_iterations_ += s.step(dt).newton_iterations;
+        newton_iterations_ += (k == 1 ? s.step(dt) : s.step(dt, last_output)).newton_iterations;
       }
     } catch (const NumericalError& e) {
       std::ostringstream os;
@@ -234,6 +235,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
       throw NumericalError(os.str());
     }
     auto scope = timer_.scope(stage_subiteration_);
+    last_output = d;  // the next sub-iteration's Newton starts here
     trial = accelerator_->next(trial, d);
   }
 }
@@ -437,7 +439,7 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
       if (step == o.warmup_steps && o.warmup_steps > 0) {
         timer_.reset();
         if (fluid_) fluid_warmup = fluid_->timer().rows();
-        ppe_iterations_ = newton_iterations_ = 0;
+        ppe_iterations_ = newton_iterations_ = fluid_solves_ = 0;
         start = std::chrono::steady_clock::now();
       }
       t += dt;
@@ -480,6 +482,8 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
   }
   for (const auto& r : timer_.rows()) result.stages.push_back(r);
   result.ppe_iterations = ppe_iterations_;
+  result.fluid_solves = fluid_solves_;
+  if (fluid_) result.ppe_rows = fluid_->ppe_system().n, result.ppe_nonzeros = fluid_->ppe_system().nonzeros();
   result.newton_iterations = newton_iterations_;
   result.peak_memory_mib = peak_memory_mib();
   return result;

@@ -74,7 +74,7 @@ private:
   StageTimer timer_;
   int stage_structure_ = -1, stage_output_ = -1, stage_probes_ = -1, stage_interface_motion_ = -1,
       stage_interface_loads_ = -1, stage_checks_ = -1, stage_subiteration_ = -1;
-  long newton_iterations_ = 0, ppe_iterations_ = 0;
+  long newton_iterations_ = 0, ppe_iterations_ = 0, fluid_solves_ = 0;
 };
 
 }  // namespace mpsfem::scene

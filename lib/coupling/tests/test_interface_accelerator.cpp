@@ -109,6 +109,23 @@ TEST(interfaceAccelerator, IqnIlsReuseSavesIterations) {
   EXPECT_LT(second[1], second[0]);
 }
 
+TEST(interfaceAccelerator, IqnIlsForgetsAnAbandonedStep) {
+  // A step that failed (taken again as halves) must not leave its columns to the next steps.
+  const LinearProblem p(5);
+  IqnIls acc(0.5, 4, 1e-12);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  acc.start_step();  // step 1: four updates, three columns, kept for reuse
+  for (int k = 0; k < 4; ++k) x = acc.next(x, p.H(x));
+  const int kept = acc.columns();
+  EXPECT_EQ(kept, 3);
+  acc.start_step();  // step 2 iterates, then fails
+  x.setZero();
+  for (int k = 0; k < 3; ++k) x = acc.next(x, p.H(x));
+  EXPECT_EQ(acc.columns(), kept + 2);
+  acc.abandon_step();
+  EXPECT_EQ(acc.columns(), kept);
+}
+
 TEST(interfaceAccelerator, SchemeNames) {
   EXPECT_EQ(parse_coupling_scheme("iqn_ils"), CouplingScheme::iqn_ils);
   EXPECT_EQ(to_string(CouplingScheme::aitken), "aitken");

@@ -206,3 +206,34 @@ TEST(FemNewmark, InvertingPredictorFallsBackToAValidStart) {
   // and both solutions are exact to the 1e-6 residual tolerance
   EXPECT_LT((big - 1e3 * small).norm() / big.norm(), 1e-4);
 }
+
+TEST(FemNewmark, StepFromANearbyStartConvergesToTheSameStateInFewerIterations) {
+  // A coupling sub-iteration repeats a step under a slightly different load; its Newton may start
+  // from the last try's result. Plate under a tip load large enough for a nonlinear response.
+  const StVenantKirchhoff mat{2.0e6, 0.3, 1000.0};
+  const double dt = 1e-3;
+  Structure<2> s = plate(0.01, 2, mat);
+  const auto f = s.nodal_forces_from_traction("tip", Vec2(0.0, -500.0));
+  s.set_external_forces(f);
+  for (int k = 0; k < 20; ++k) s.step(dt);  // in motion: v, a nonzero
+  const auto n = s.state();
+  // try 1 under the load, then try 2 under 0.1 % more, from the predictor and from try 1's result
+  s.step(dt);
+  const Eigen::VectorXd try1 = s.displacements();
+  s.restore_state(n);
+  s.set_external_forces(1.001 * f);
+  const int from_predictor = s.step(dt).newton_iterations;
+  const Eigen::VectorXd a = s.displacements();
+  s.restore_state(n);
+  s.set_external_forces(1.001 * f);
+  const int from_try1 = s.step(dt, try1).newton_iterations;
+  const Eigen::VectorXd b = s.displacements();
+  std::printf("[fem start] Newton iterations from the predictor %d, from the last try %d; |a - b| / |a| = %.2e\n",
+              from_predictor, from_try1, (a - b).norm() / a.norm());
+  EXPECT_LT(from_try1, from_predictor);
+  // 1e-6: both are converged to the residual tolerance (1e-8 of the force scale); the difference
+  // of two such solutions is bounded by cond(Keff) times it (Keff = K + M / (beta dt^2) is
+  // well-conditioned at dt = 1e-3 s: mass-dominated)
+  EXPECT_LT((a - b).norm() / a.norm(), 1e-6);
+  EXPECT_THROW(s.step(dt, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}

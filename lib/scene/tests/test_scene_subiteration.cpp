@@ -42,6 +42,29 @@ TEST(sceneSubiteration, AitkenAndIqnIlsConvergeToTheSameStep) {
   EXPECT_GT(xa.back(), 0.0);  // the water pushes the gate downstream
 }
 
+TEST(sceneSubiteration, RetriedStepShortcutsReachTheSameFixedPointWithLessWork) {
+  // The tries of a sub-iterated step reuse work: the PPE starts from the last try's solution and
+  // the neighbour lists come from a superset (the structure's Newton starts from the last try's
+  // result in both runs: FemNewmark.StepFromANearbyStart...). Against the fluid computed afresh
+  // in every try.
+  const std::vector<std::string> tight = {"coupling.gate.scheme=\"iqn_ils\"", "coupling.gate.subiteration_tolerance=1e-8"};
+  auto with = [&](std::vector<std::string> more) { more.insert(more.begin(), tight.begin(), tight.end()); return more; };
+  const auto fresh = run(with({"fluid.ppe_retry_guess=false", "fluid.search_skin=0"}), "fresh");
+  const auto reused = run(tight, "reused");
+  ASSERT_FALSE(fresh.failed) << fresh.failure;
+  ASSERT_FALSE(reused.failed) << reused.failure;
+  const auto &xf = fresh.probes.at("free_end_x").y, &xr = reused.probes.at("free_end_x").y;
+  ASSERT_EQ(xf.size(), xr.size());
+  for (std::size_t k = 1; k < xf.size(); ++k) {
+    // why 1e-6: as AitkenAndIqnIlsConvergeToTheSameStep (the solvers' tolerances through the fixed point)
+    EXPECT_NEAR(xf[k], xr[k], 1e-6 * std::abs(xf[k])) << "sample " << k;
+  }
+  EXPECT_EQ(fresh.fluid_solves, reused.fluid_solves);  // the same sub-iterations
+  EXPECT_LT(reused.ppe_iterations, fresh.ppe_iterations);
+  std::printf("[retried steps] fluid solves %ld; PPE iterations %ld -> %ld\n", fresh.fluid_solves,
+              fresh.ppe_iterations, reused.ppe_iterations);
+}
+
 TEST(sceneSubiteration, NonConvergedStepStopsTheRunWithItsHistory) {
   const auto r = run({"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12"}, "stop");
   ASSERT_TRUE(r.failed);
