@@ -55,7 +55,7 @@ void print_stage_table(const scene::RunResult& r) {
 }
 
 int run_command(const std::string& case_arg, const std::string& out, const std::string& tier,
-                const std::vector<std::string>& sets, const fs::path& reference_dir) {
+                const std::vector<std::string>& sets, const fs::path& reference_dir, long max_steps) {
   const auto file = case_file_of(case_arg);
   auto cf = CaseFile::load(file, tier, sets);
   cf->set_reference_dir(reference_dir);
@@ -71,6 +71,7 @@ int run_command(const std::string& case_arg, const std::string& out, const std::
   o.tier = tier;
   o.parameters_toml = cf->resolved_toml();
   o.parameters_json = cf->resolved_json();
+  o.max_steps = max_steps;
   const auto result = sim->run(o);
   print_stage_table(result);
   if (result.interrupted) throw Interrupted(result.failure);
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override a value: key=value (dotted key, TOML value or \"5 mm\")");
   run->add_option("--reference-dir", reference_dir,
                   "directory of the public reference data, for motions read from it (default: $MPSFEM_REFERENCE_DIR)");
+  long max_steps = 0;
+  run->add_option("--max-steps", max_steps, "stop after this many steps (0: run to the end; a smoke run)")
+      ->check(CLI::NonNegativeNumber);
 
   auto* validate = app.add_subcommand("validate", "run a case with its variants, compute metrics, apply gates, plot");
   validate->add_option("case", case_arg, "case directory or case file")->required();
@@ -105,6 +109,9 @@ int main(int argc, char** argv) {
   validate->add_option("--reference-dir", reference_dir,
                        "directory of the public reference curves (default: $MPSFEM_REFERENCE_DIR)");
   validate->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
+  bool check_only = false;
+  validate->add_flag("--check", check_only,
+                     "build every run and read every reference it needs, then stop: nothing is run or written");
   validate->add_option("--from", from,
                        "re-evaluate an earlier validate's output folder (or one run's folder, as the base run) "
                        "without running: metrics, gates, tables, figures (default --out: that folder)");
@@ -145,7 +152,7 @@ int main(int argc, char** argv) {
   install_interrupt_handler();
 
   try {
-    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir));
+    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir), max_steps);
 
     validation::ValidateOptions vo;
     vo.case_file = case_file_of(case_arg);
@@ -157,6 +164,7 @@ int main(int argc, char** argv) {
     vo.plot_script = fs::path(MPSFEM_SOURCE_DIR) / "validation/plots/plot_validation.py";
     if (validate->parsed()) {
       vo.from_dir = from;
+      vo.check_only = check_only;
       vo.out_dir = !out.empty() ? fs::path(out) : !from.empty() ? fs::path(from)
                                                                  : fs::path("out") / (case_name_of(vo.case_file) + "-" + tier);
       return validation::validate(vo);

@@ -104,6 +104,8 @@ mpsfem_input_error_test(check_unknown_structure "key 'checks.no_fluid_in_gate.st
 mpsfem_input_error_test(wall_function_without_viscosity "key 'fluid.wall_function': needs kinematic_viscosity > 0"
                         run ${CMAKE_CURRENT_SOURCE_DIR}/dam_break --set fluid.wall_function=true --set "fluid.kinematic_viscosity=0 m^2/s")
 mpsfem_input_error_test(missing_case "case file not found" run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_case)
+mpsfem_input_error_test(metric_unknown_probe "key 'validation.metrics.rmse_tip_deflection.probe': no probe named 'nope'"
+                        validate ${cant} --check --set validation.metrics.rmse_tip_deflection.probe=\"nope\")
 mpsfem_input_error_test(frame_unknown_kind "key 'frame.kind': .*sine" run ${slosh} --set frame.kind=\"spin\")
 mpsfem_input_error_test(frame_table_missing "key 'frame.file'" run ${slosh}
                         --set frame.kind=\"table\" --set frame.file=\"sloshing_baffle/no_such_roll.csv\")
@@ -116,3 +118,12 @@ foreach(sig INT KILL)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(interrupt.${sig} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
+
+# Fuzzed inputs (issue #17): 1 000 malformed inputs derived from the shipped cases (tests/fuzz):
+# each must end in exit 2 naming its file, or in a run that starts correctly; never a crash, a
+# hang or an internal error.
+add_test(NAME fuzz.inputs
+         COMMAND ${MPSFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_inputs.py --mpsfem $<TARGET_FILE:mpsfem>
+                 --source ${PROJECT_SOURCE_DIR} --count 1000 --jobs 1
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz.inputs PROPERTIES LABELS acceptance TIMEOUT 1500)

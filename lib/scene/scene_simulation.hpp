@@ -37,6 +37,11 @@ public:
   double end_time() const override { return time_.end; }
   RunSize size() const override;
   std::vector<std::string> active_stages() const override;
+  std::vector<std::string> probe_names() const override {
+    std::vector<std::string> out;
+    for (const auto& p : probes_) out.push_back(p.name);
+    return out;
+  }
 
 private:
   /// One step of the scene, the serial staggered scheme of the paper's Fig. 3: interface particles

@@ -34,6 +34,8 @@ public:
   virtual RunSize size() const = 0;
   /// One line per active component and stage, for the run log.
   virtual std::vector<std::string> active_stages() const = 0;
+  /// The probes' names, in case-file order (what a validation may refer to).
+  virtual std::vector<std::string> probe_names() const = 0;
 };
 
 /// Reads every table of the case except [validation] (strictly: type, unit, range) and builds the

@@ -1,5 +1,6 @@
 #include "validation/src/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +62,22 @@ Run prepare(const ValidateOptions& o, const std::vector<std::string>& extra, std
     root.skip("validation");
   r.file->check_all_read();
   return r;
+}
+
+// Every probe the validation names (a metric's, a probe reference's, a figure's) is one of the base
+// run's: a misspelt name would otherwise surface only after the runs.
+void check_probe_names(const Plan& plan, const Run& base, const fs::path& case_file) {
+  const auto names = base.sim->probe_names();
+  auto check = [&](const std::string& key, const std::string& probe) {
+    if (probe.empty() || std::find(names.begin(), names.end(), probe) != names.end()) return;
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError(case_file.string(), key, "no probe named '" + probe + "' (the case's probes: " + list + ")");
+  };
+  for (const auto& m : plan.metrics) check("validation.metrics." + m.name + ".probe", m.probe);
+  for (const auto& r : plan.references)
+    if (r.kind == "probe") check("validation.references." + r.name + ".probe", r.probe);
+  for (const auto& f : plan.figures) check("validation.figures." + f.name + ".probe", f.probe);
 }
 
 void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
@@ -624,10 +641,16 @@ int validate(const ValidateOptions& o) {
                              "convergence_reference", key + " = " + c.finest_label + " (finest)", nullptr));
   }
   for (const auto& v : plan.variants) runs.push_back(prepare(o, v.overrides, v.name, v.name, v.name, nullptr));
+  check_probe_names(plan, runs.front(), o.case_file);
   References refs(plan, o);
   refs.check(used_references(plan, false, true));
   const bool from = !o.from_dir.empty();
   if (from) load_all(runs, o.from_dir);
+  if (o.check_only) {
+    std::cout << o.case_file.string() << " (tier " << o.tier << "): " << runs.size()
+              << " run(s) built and every reference they need read: inputs OK\n";
+    return 0;
+  }
 
   std::cerr << "resolved parameters of the base run (SI; also in <out>/base/parameters.toml):\n"
             << runs.front().file->resolved_toml();

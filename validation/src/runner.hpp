@@ -20,6 +20,8 @@ struct ValidateOptions {
   std::filesystem::path plot_script;    // validation/plots/plot_validation.py
   bool plots = true;
   bool progress = true;
+  /// --check: build every run and read every reference it needs, then stop (nothing run or written)
+  bool check_only = false;
 };
 
 /// 0 when every gate passes, 1 when one fails. Bad input throws InputError before anything is
