@@ -442,8 +442,12 @@ StepReport Structure<dim>::step_from(double dt, const Eigen::VectorXd* start) {
       throw NumericalError("fem: t = " + fmt(t_new) + ": non-finite Newton residual at iteration " + std::to_string(it));
     const double scale = std::max({fint.norm(), fext.norm(), Ma.norm(), Cv.norm()});
     const double step_size = (u - un).lpNorm<Eigen::Infinity>();
-    const bool converged = rnorm <= options_.residual_tolerance * scale ||
-                           (last_increment >= 0 && last_increment <= options_.increment_tolerance * step_size);
+    // From a caller's start, at least one correction: a start within the tolerance would otherwise
+    // be returned as it is, so that a sub-iteration's output repeated the last try's to the Newton
+    // tolerance (measured: hydrostatic_plate's ci stalled at |r|/|d - d_n| ~ 2e-4 near its rest state).
+    const bool converged = (it > 0 || !start) &&
+                           (rnorm <= options_.residual_tolerance * scale ||
+                            (last_increment >= 0 && last_increment <= options_.increment_tolerance * step_size));
     if (converged) {
       u_ = u;
       v_ = v;
