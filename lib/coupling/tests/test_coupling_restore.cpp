@@ -17,10 +17,15 @@ struct Scene {
   FluidStructureInterface<2> iface;
   mps::Fluid<2> fluid;
 
-  static mps::Parameters<2> parameters() {
+  // shortcuts: the retried-step ones (PPE from the last try's solution, neighbour lists from a
+  // superset), which make a retry equal to a fresh step only to the solver's tolerance: off for the
+  // bit-for-bit tests of restore_state.
+  static mps::Parameters<2> parameters(bool shortcuts) {
     mps::Parameters<2> prm;
     prm.dp = dp;
     prm.dt_fixed = dt;
+    prm.ppe_retry_guess = shortcuts;
+    prm.search_skin = shortcuts ? 0.1 : 0.0;
     prm.viscosity = 1e-6;  // the viscous term reads the previous step's neighbour lists
     // Jacobi-CG: deterministic in the matrix alone (BoomerAMG reuses a hierarchy set up for an
     // earlier matrix, which changes the iterates within the PPE tolerance, not bit for bit).
@@ -32,9 +37,9 @@ struct Scene {
     o.particles.dp = dp;
     return o;
   }
-  Scene()
+  explicit Scene(bool shortcuts = false)
       : s(fem::Structure<2>(test::plate(H / 2, L, H).mesh(), fem::StVenantKirchhoff{1e7, 0.4, 1100.0})),
-        iface(s, "top", options()), fluid(parameters()) {
+        iface(s, "top", options()), fluid(parameters(shortcuts)) {
     iface.attach(fluid, "plate");
     fluid.add_fluid_box(Vec2(0, H), Vec2(L, H + 0.04));
   }
@@ -88,6 +93,34 @@ TEST(couplingRestore, SameTrialGivesTheSameStepBitForBit) {
   EXPECT_EQ((sc.s.velocities() - v1).lpNorm<Eigen::Infinity>(), 0.0);
   EXPECT_EQ(max_difference(sc.fluid.positions(), x1), 0.0);
   EXPECT_TRUE(sc.fluid.pressure() == p1);
+}
+
+TEST(couplingRestore, SameTrialWithTheRetryShortcutsGivesTheSameStepToTheSolverTolerance) {
+  Scene sc(true);
+  for (int k = 0; k < 3; ++k) sc.staggered_step();
+  const auto fluid_n = sc.fluid.state();
+  const auto structure_n = sc.s.state();
+  const Eigen::VectorXd trial = sc.s.displacements() + dt * sc.s.velocities();
+  sc.evaluate(trial);
+  const Eigen::VectorXd d1 = sc.s.displacements();
+  const std::vector<double> p1 = sc.fluid.pressure();
+  sc.fluid.restore_state(fluid_n);
+  sc.s.restore_state(structure_n);
+  sc.evaluate(trial + Eigen::VectorXd::Constant(trial.size(), 1e-5));
+  sc.fluid.restore_state(fluid_n);
+  sc.s.restore_state(structure_n);
+  sc.evaluate(trial);  // starts its PPE from the other trial's solution, lists from the superset
+  const double dd = (sc.s.displacements() - d1).norm() / (d1 - structure_n.u).norm();
+  double dp_max = 0, p_max = 0;
+  for (std::size_t i = 0; i < p1.size(); ++i)
+    dp_max = std::max(dp_max, std::abs(sc.fluid.pressure()[i] - p1[i])), p_max = std::max(p_max, std::abs(p1[i]));
+  std::printf("[retry shortcuts] |d - d1| / |d1 - u_n| = %.2e, max |p - p1| / max |p1| = %.2e\n", dd, dp_max / p_max);
+  // why 1e-6 and 1e-7: the PPE is solved to 1e-8 of |b| either way (Jacobi-CG here), so the two
+  // pressures differ by that residual through the matrix's conditioning, and the step's displacement
+  // increment sees it through the load. Measured 1.1e-8 and 1.0e-9: the bounds leave 100x for
+  // another platform's round-off; a missed restore differs by 1e-3 or more (the test below).
+  EXPECT_LT(dp_max / p_max, 1e-6);
+  EXPECT_LT(dd, 1e-7);
 }
 
 TEST(couplingRestore, IncompleteRestoresAreDetected) {
