@@ -51,6 +51,19 @@ struct Scene {
     iface.apply_loads(s);
     s.step(dt);
   }
+  // What each restore test starts from: three staggered steps (a moving state with built neighbour
+  // lists), the state at n saved, and one try of the trial u_n + dt v_n.
+  struct FirstTry {
+    mps::Fluid<2>::State fluid_n;
+    fem::Structure<2>::State structure_n;
+    Eigen::VectorXd trial;
+  };
+  FirstTry first_try() {
+    for (int k = 0; k < 3; ++k) staggered_step();
+    FirstTry f{fluid.state(), s.state(), s.displacements() + dt * s.velocities()};
+    evaluate(f.trial);
+    return f;
+  }
   // One sub-iteration: the interface at a trial displacement at n+1, fluid, loads, structure.
   void evaluate(const Eigen::VectorXd& trial) {
     iface.move_particles_to(s, trial, s.newmark_velocity(trial, dt), fluid);
@@ -70,11 +83,7 @@ double max_difference(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
 
 TEST(couplingRestore, SameTrialGivesTheSameStepBitForBit) {
   Scene sc;
-  for (int k = 0; k < 3; ++k) sc.staggered_step();  // a moving state with built neighbour lists
-  const auto fluid_n = sc.fluid.state();
-  const auto structure_n = sc.s.state();
-  const Eigen::VectorXd trial = sc.s.displacements() + dt * sc.s.velocities();
-  sc.evaluate(trial);
+  const auto [fluid_n, structure_n, trial] = sc.first_try();
   const Eigen::VectorXd d1 = sc.s.displacements(), v1 = sc.s.velocities();
   const std::vector<Vec2> x1 = sc.fluid.positions();
   const std::vector<double> p1 = sc.fluid.pressure();
@@ -97,11 +106,7 @@ TEST(couplingRestore, SameTrialGivesTheSameStepBitForBit) {
 
 TEST(couplingRestore, SameTrialWithTheRetryShortcutsGivesTheSameStepToTheSolverTolerance) {
   Scene sc(true);
-  for (int k = 0; k < 3; ++k) sc.staggered_step();
-  const auto fluid_n = sc.fluid.state();
-  const auto structure_n = sc.s.state();
-  const Eigen::VectorXd trial = sc.s.displacements() + dt * sc.s.velocities();
-  sc.evaluate(trial);
+  const auto [fluid_n, structure_n, trial] = sc.first_try();
   const Eigen::VectorXd d1 = sc.s.displacements();
   const std::vector<double> p1 = sc.fluid.pressure();
   sc.fluid.restore_state(fluid_n);
@@ -128,11 +133,7 @@ TEST(couplingRestore, IncompleteRestoresAreDetected) {
   // Each changes the repeated step. (The neighbour lists are in the state too: over these few steps
   // from rest they are identical before and after a step, so a test of them would not bite here.)
   Scene sc;
-  for (int k = 0; k < 3; ++k) sc.staggered_step();
-  const auto fluid_n = sc.fluid.state();
-  const auto structure_n = sc.s.state();
-  const Eigen::VectorXd trial = sc.s.displacements() + dt * sc.s.velocities();
-  sc.evaluate(trial);
+  const auto [fluid_n, structure_n, trial] = sc.first_try();
   const Eigen::VectorXd d1 = sc.s.displacements();
   const std::vector<Vec2> x1 = sc.fluid.positions();
 
