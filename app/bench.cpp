@@ -48,6 +48,7 @@ void run_child(const BenchOptions& o, const std::string& spacing, const std::str
     ro.progress = false;
     ro.max_steps = o.warmup + o.steps;
     ro.warmup_steps = o.warmup;
+    ro.checkpoint_at_max_steps = false;
     ro.parameters_toml = cf->resolved_toml();
     const auto r = sim->run(ro);
     fs::remove_all(ro.out_dir);

@@ -4,13 +4,17 @@
 // 2 bad input (nothing written), 130 interrupted.
 #include <CLI/CLI.hpp>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <filesystem>
 #include <iostream>
 
 #include "core/case_file.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
+#include "core/units.hpp"
 #include "io/killed_file_recovery.hpp"
 #include "bench.hpp"
 #include "scene/simulation.hpp"
@@ -54,8 +58,33 @@ void print_stage_table(const scene::RunResult& r) {
             << r.peak_memory_mib << " MiB\nresults: " << r.out_dir << "/results.h5 (+ results.xdmf, probes.csv)\n";
 }
 
+// --checkpoint-every: "600" (s), "10 min", "1 h"; 0 turns interval checkpoints off.
+double wall_interval_of(const std::string& text) {
+  if (text.empty()) return -1;  // the case's
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("--checkpoint-every", text, "expected a wall-clock time such as \"600 s\" or \"10 min\"");
+  }
+  std::string unit = text.substr(used);
+  unit.erase(0, unit.find_first_not_of(' '));
+  const auto u = unit.empty() ? std::optional<Unit>(Unit{{0, 0, 1}, 1.0}) : parse_unit(unit);
+  if (!u || u->dimension != std::array<int, 3>{0, 0, 1} || !(v >= 0) || !std::isfinite(v))
+    throw InputError("--checkpoint-every", text, "expected a non-negative wall-clock time such as \"600 s\" or \"10 min\"");
+  return v * u->to_si;
+}
+
+struct RestartOptions {
+  std::string dir;           // --restart DIR
+  bool any_revision = false;
+  double checkpoint_every = -1;
+};
+
 int run_command(const std::string& case_arg, const std::string& out, const std::string& tier,
-                const std::vector<std::string>& sets, const fs::path& reference_dir, long max_steps) {
+                const std::vector<std::string>& sets, const fs::path& reference_dir, long max_steps,
+                const RestartOptions& ro) {
   const auto file = case_file_of(case_arg);
   auto cf = CaseFile::load(file, tier, sets);
   cf->set_reference_dir(reference_dir);
@@ -65,7 +94,12 @@ int run_command(const std::string& case_arg, const std::string& out, const std::
   std::cerr << "resolved parameters (SI):\n" << cf->resolved_toml() << "active:\n";
   for (const auto& s : sim->active_stages()) std::cerr << "  " << s << "\n";
   scene::RunOptions o;
-  o.out_dir = out.empty() ? fs::path("out") / (case_name_of(file) + "-run") : fs::path(out);
+  if (!ro.dir.empty() && !out.empty() && fs::path(out) != fs::path(ro.dir))
+    throw InputError("--out", out, "a restarted run continues in its own folder (--restart " + ro.dir + "): drop --out");
+  o.out_dir = !ro.dir.empty() ? fs::path(ro.dir) : out.empty() ? fs::path("out") / (case_name_of(file) + "-run") : fs::path(out);
+  o.restart = !ro.dir.empty();
+  o.any_revision = ro.any_revision;
+  o.checkpoint_interval_s = ro.checkpoint_every;
   o.label = case_name_of(file);
   o.case_name = case_name_of(file);
   o.tier = tier;
@@ -74,6 +108,9 @@ int run_command(const std::string& case_arg, const std::string& out, const std::
   o.max_steps = max_steps;
   const auto result = sim->run(o);
   print_stage_table(result);
+  if (result.restarted_at_step >= 0)
+    std::cout << "restarted at step " << result.restarted_at_step << ": the stage times cover the steps since, the "
+              << "wall time and the iteration counts the whole run\n";
   if (result.interrupted) throw Interrupted(result.failure);
   validation::write_run_summary(o.out_dir, result);
   if (result.failed) throw NumericalError(result.failure);
@@ -98,8 +135,20 @@ int main(int argc, char** argv) {
   run->add_option("--reference-dir", reference_dir,
                   "directory of the public reference data, for motions read from it (default: $MPSFEM_REFERENCE_DIR)");
   long max_steps = 0;
-  run->add_option("--max-steps", max_steps, "stop after this many steps (0: run to the end; a smoke run)")
+  run->add_option("--max-steps", max_steps,
+                  "stop after this many steps, counted from the run's start (0: run to the end); the stopped run "
+                  "leaves a checkpoint and can be continued with --restart")
       ->check(CLI::NonNegativeNumber);
+  RestartOptions restart;
+  std::string checkpoint_every;
+  run->add_option("--restart", restart.dir,
+                  "continue the run in DIR from its checkpoint (same case, --tier and --set; results.h5 and "
+                  "probes.csv keep their records up to it)");
+  bool any_revision = false;
+  run->add_flag("--any-revision", any_revision, "with --restart: continue a checkpoint written by another code revision");
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "wall-clock time between checkpoints, e.g. \"10 min\" (default: the case's "
+                  "time.checkpoint_wall_interval, 30 min; 0: only when interrupted)");
 
   auto* validate = app.add_subcommand("validate", "run a case with its variants, compute metrics, apply gates, plot");
   validate->add_option("case", case_arg, "case directory or case file")->required();
@@ -116,6 +165,15 @@ int main(int argc, char** argv) {
                        "re-evaluate an earlier validate's output folder (or one run's folder, as the base run) "
                        "without running: metrics, gates, tables, figures (default --out: that folder)");
 
+  std::string restart_validate;
+  for (auto* sub : {validate}) {
+    sub->add_option("--restart", restart_validate,
+                    "continue the interrupted validate whose output folder is DIR: interrupted runs continue from "
+                    "their checkpoints, finished ones are taken as they are (their parameters checked)");
+    sub->add_flag("--any-revision", any_revision, "with --restart: continue checkpoints written by another code revision");
+    sub->add_option("--checkpoint-every", checkpoint_every, "wall-clock time between checkpoints (see run)");
+  }
+
   auto* sweep = app.add_subcommand("sweep", "run the product of varied values; tabulate metrics against cost");
   sweep->add_option("case", case_arg, "case directory or case file")->required();
   sweep->add_option("--vary", vary, "key=v1,v2,... (repeatable)")->required();
@@ -124,6 +182,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", sets, "override a value for every variant: key=value");
   sweep->add_option("--reference-dir", reference_dir, "directory of the public reference curves");
   sweep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
+  sweep->add_option("--restart", restart_validate, "continue the interrupted sweep whose output folder is DIR");
+  sweep->add_flag("--any-revision", any_revision, "with --restart: continue checkpoints written by another code revision");
+  sweep->add_option("--checkpoint-every", checkpoint_every, "wall-clock time between checkpoints (see run)");
 
   std::string h5_file;
   auto* recover = app.add_subcommand("recover", "make the results.h5 of a killed run readable by every HDF5 reader "
@@ -150,9 +211,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   install_interrupt_handler();
+  std::string continue_hint;  // how to continue an interrupted command
 
   try {
-    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir), max_steps);
+    restart.any_revision = any_revision;
+    restart.checkpoint_every = wall_interval_of(checkpoint_every);
+    if (run->parsed()) {
+      const std::string dir = !restart.dir.empty() ? restart.dir : !out.empty() ? out : "out/" + case_name_of(case_file_of(case_arg)) + "-run";
+      continue_hint = "mpsfem run " + case_arg + " --restart '" + dir + "'" + (tier.empty() ? "" : " --tier " + tier) +
+                      (sets.empty() ? "" : " --set ...(the same)");
+    }
+    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir), max_steps, restart);
 
     validation::ValidateOptions vo;
     vo.case_file = case_file_of(case_arg);
@@ -162,15 +231,25 @@ int main(int argc, char** argv) {
     vo.plots = !no_plots;
     vo.python = MPSFEM_PYTHON;
     vo.plot_script = fs::path(MPSFEM_SOURCE_DIR) / "validation/plots/plot_validation.py";
+    vo.restart = !restart_validate.empty();
+    vo.any_revision = any_revision;
+    vo.checkpoint_interval_s = restart.checkpoint_every;
+    if (vo.restart && !out.empty() && fs::path(out) != fs::path(restart_validate))
+      throw InputError("--out", out, "--restart " + restart_validate + " continues in that folder: drop --out");
+    if (validate->parsed())
+      vo.out_dir = vo.restart ? fs::path(restart_validate) : !out.empty() ? fs::path(out) : !from.empty() ? fs::path(from)
+                                                           : fs::path("out") / (case_name_of(vo.case_file) + "-" + tier);
+    else
+      vo.out_dir = vo.restart ? fs::path(restart_validate)
+                   : out.empty() ? fs::path("out") / (case_name_of(vo.case_file) + "-sweep") : fs::path(out);
+    continue_hint = std::string("mpsfem ") + (validate->parsed() ? "validate " : "sweep ") + case_arg + " --tier " + tier +
+                    " --restart '" + vo.out_dir.string() + "'" + (sets.empty() && vary.empty() ? "" : " (with the same --set/--vary)");
     if (validate->parsed()) {
       vo.from_dir = from;
       vo.check_only = check_only;
-      vo.out_dir = !out.empty() ? fs::path(out) : !from.empty() ? fs::path(from)
-                                                                 : fs::path("out") / (case_name_of(vo.case_file) + "-" + tier);
       return validation::validate(vo);
     }
     validation::SweepOptions so;
-    vo.out_dir = out.empty() ? fs::path("out") / (case_name_of(vo.case_file) + "-sweep") : fs::path(out);
     so.base = vo;
     for (const auto& v : vary) {
       const auto eq = v.find('=');
@@ -190,6 +269,7 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const Interrupted& e) {
     std::cerr << "stopped: " << e.what() << " (results so far are flushed and readable)\n";
+    if (!continue_hint.empty()) std::cerr << "continue with: " << continue_hint << "\n";
     return 130;
   } catch (const NumericalError& e) {
     std::cerr << "numerical failure: " << e.what() << " (results so far are flushed and readable)\n";

@@ -119,6 +119,21 @@ foreach(sig INT KILL)
   set_tests_properties(interrupt.${sig} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
 
+# Checkpoint and restart (issue #17): a run stopped at N steps, interrupted (SIGTERM) or killed
+# (SIGKILL) after an interval checkpoint, and continued with --restart, writes the same probes.csv
+# and results.h5 as the run of 2N steps, bit for bit; then the refusals (other parameters, case,
+# code revision; no checkpoint; a fresh run over one). Dam break: the fluid alone; antoci_gate's
+# ci set-up: the coupled scheme (IQN-ILS with reused columns, FE Newton with a reused tangent).
+add_test(NAME restart.dam_break
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/restart_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/dam_break ${PROJECT_BINARY_DIR}/restart_dam_break 150 --refusals
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME restart.antoci_gate
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/restart_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/antoci_gate ${PROJECT_BINARY_DIR}/restart_antoci_gate 30
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(restart.dam_break restart.antoci_gate PROPERTIES LABELS acceptance TIMEOUT 300)
+
 # Fuzzed inputs (issue #17): 1 000 malformed inputs derived from the shipped cases (tests/fuzz):
 # each must end in exit 2 naming its file, or in a run that starts correctly; never a crash, a
 # hang or an internal error.

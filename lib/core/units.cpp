@@ -20,6 +20,8 @@ const std::vector<Symbol>& symbols() {
   static const std::vector<Symbol> s = {
       {"m", {{0, 1, 0}, 1.0}},
       {"s", {{0, 0, 1}, 1.0}},
+      {"min", {{0, 0, 1}, 60.0}},
+      {"h", {{0, 0, 1}, 3600.0}},
       {"g", {{1, 0, 0}, 1e-3}},
       {"Pa", {{1, -1, -2}, 1.0}},
       {"N", {{1, 1, -2}, 1.0}},
@@ -46,7 +48,7 @@ std::optional<Unit> parse_symbol(const std::string& sym) {
     if (sym.size() > ps.size() && sym.compare(0, ps.size(), ps) == 0) {
       const std::string rest = sym.substr(ps.size());
       for (const auto& s : symbols())
-        if (rest == s.name && rest != "1" && rest != "deg" && rest != "rad") {
+        if (rest == s.name && rest != "1" && rest != "deg" && rest != "rad" && rest != "min" && rest != "h") {
           Unit u = s.unit;
           u.to_si *= f;
           return u;

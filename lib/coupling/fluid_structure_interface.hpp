@@ -64,6 +64,9 @@ public:
   ForceAudit<dim> collect_loads(const fem::Structure<dim>& s, const mps::Fluid<dim>& fluid,
                                 const Vec<dim>& center = Vec<dim>::Zero());
   bool loads_ready() const { return window_.full(); }
+  /// What carries over from step to step (the load window; the particles and the filter's barrier
+  /// are set from the structure at the start of every step), for a restarted run.
+  void archive(StateArchive& a) { window_.archive(a); }
   /// Averaged window load -> s.set_external_forces; starts a new window.
   void apply_loads(fem::Structure<dim>& s);
 

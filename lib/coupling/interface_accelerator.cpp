@@ -42,6 +42,26 @@ Eigen::VectorXd AitkenRelaxation::next(const Eigen::VectorXd& trial, const Eigen
 IqnIls::IqnIls(double omega0, int reuse_steps, double filter_tolerance)
     : omega0_(omega0), filter_tolerance_(filter_tolerance), reuse_steps_(reuse_steps) {}
 
+void AitkenRelaxation::archive(StateArchive& a) {
+  a.value("omega", omega_);
+  a.vector("last_residual", last_residual_);
+}
+
+void IqnIls::archive(StateArchive& a) {
+  a.value("step", step_);
+  std::size_t n = columns_.size();
+  a.value("columns", n);
+  if (a.loading()) columns_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    StateArchive::Scope column(a, "column_" + std::to_string(k));
+    a.vector("dr", columns_[k].dr);
+    a.vector("dx", columns_[k].dx);
+    a.value("step", columns_[k].step);
+  }
+  a.vector("last_residual", last_residual_);
+  a.vector("last_output", last_output_);
+}
+
 void IqnIls::start_step() {
   ++step_;
   while (!columns_.empty() && columns_.back().step < step_ - reuse_steps_) columns_.pop_back();

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "core/state_archive.hpp"
+
 namespace mpsfem::coupling {
 
 enum class CouplingScheme { staggered, aitken, iqn_ils };
@@ -63,6 +65,8 @@ public:
   /// The step's iterations are discarded (it failed and is taken again as halves): what they
   /// taught must not carry over to later steps.
   virtual void abandon_step() {}
+  /// What carries over between steps (IQN-ILS's reused columns), for a restarted run.
+  virtual void archive(StateArchive& a) = 0;
 };
 
 class AitkenRelaxation final : public InterfaceAccelerator {
@@ -71,6 +75,7 @@ public:
   void start_step() override;
   Eigen::VectorXd next(const Eigen::VectorXd& trial, const Eigen::VectorXd& output) override;
   double omega() const { return omega_; }
+  void archive(StateArchive& a) override;
 
 private:
   double omega0_, omega_;
@@ -84,6 +89,7 @@ public:
   Eigen::VectorXd next(const Eigen::VectorXd& trial, const Eigen::VectorXd& output) override;
   int columns() const override;
   void abandon_step() override;  ///< drops this step's columns (kept otherwise with reuse_steps > 0)
+  void archive(StateArchive& a) override;
 
 private:
   struct Column {

@@ -3,6 +3,8 @@
 // the fluid step: add() after every fluid step, take() when full() (before the structure step).
 #include <Eigen/Core>
 
+#include "core/state_archive.hpp"
+
 namespace mpsfem::coupling {
 
 class LoadWindow {
@@ -17,6 +19,11 @@ public:
   Eigen::VectorXd average() const;
   /// average(), then starts a new window.
   Eigen::VectorXd take();
+  /// The open window (count and sum), for a restarted run.
+  void archive(StateArchive& a) {
+    a.value("count", count_);
+    a.vector("sum", sum_);
+  }
 
 private:
   int steps_;

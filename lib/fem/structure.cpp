@@ -376,6 +376,34 @@ void Structure<dim>::restore_state(const State& s) {
 }
 
 template <int dim>
+void Structure<dim>::archive(StateArchive& a) {
+  ensure_system();  // as the first step would (before a loaded time_: the fresh run builds it at t = 0)
+  const std::size_t n = static_cast<std::size_t>(u_.size()), f = static_cast<std::size_t>(nodal_external_.size());
+  a.vector("u", u_);
+  a.vector("v", v_);
+  a.vector("a", a_);
+  a.vector("nodal_external", nodal_external_);
+  a.expect_size("u", static_cast<std::size_t>(u_.size()), n);
+  a.expect_size("v", static_cast<std::size_t>(v_.size()), n);
+  a.expect_size("a", static_cast<std::size_t>(a_.size()), n);
+  a.expect_size("nodal_external", static_cast<std::size_t>(nodal_external_.size()), f);
+  a.value("time", time_);
+  // With reuse_tangent, Newton's first iterations of a step use the factorization of an earlier
+  // step's tangent: a restart refactors the same matrix, so that it takes the same iterations.
+  Solver& k = *solver_;
+  a.value("factored_dt", k.factored_dt);
+  if (k.factored_dt < 0) return;
+  std::vector<double> values(k.K.valuePtr(), k.K.valuePtr() + k.K.nonZeros());
+  a.doubles("effective_stiffness", values);
+  if (!a.loading()) return;
+  a.expect_size("effective_stiffness", values.size(), static_cast<std::size_t>(k.K.nonZeros()));
+  std::copy(values.begin(), values.end(), k.K.valuePtr());
+  k.llt.factorize(k.K);
+  if (k.llt.info() != Eigen::Success)
+    throw InputError(a.file(), "structure/effective_stiffness", "not positive definite (a damaged checkpoint?)");
+}
+
+template <int dim>
 Eigen::VectorXd Structure<dim>::newmark_velocity(const Eigen::VectorXd& u_next, double dt) const {
   const double beta = options_.newmark_beta, gamma = options_.newmark_gamma;
   // the same expressions as in step() (eq. 27 coefficients), so that a trial equal to the

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/error.hpp"
 #include "core/vec.hpp"
 #include "fem/mesh.hpp"
@@ -114,6 +115,8 @@ public:
   /// state() into an existing State, reusing its buffers.
   void save_state(State& s) const { s.u = u_, s.v = v_, s.a = a_, s.nodal_external = nodal_external_, s.time = time_; }
   void restore_state(const State& s);
+  /// State's contents for a restarted run (lib/core/state_archive.hpp); loading needs the same mesh.
+  void archive(StateArchive& a);
   /// Velocity at t + dt that Newmark (eqs. 28, 29) gives for the displacement u_next at t + dt from
   /// the current state: the velocity consistent with a trial displacement.
   Eigen::VectorXd newmark_velocity(const Eigen::VectorXd& u_next, double dt) const;

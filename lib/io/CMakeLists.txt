@@ -1,6 +1,7 @@
 # Results output: results.h5 (SWMR, survives a kill), results.xdmf (ParaView), probes.csv.
 add_library(mpsfem_io STATIC
   atomic_file.cpp
+  checkpoint_file.cpp
   csv_probe_writer.cpp
   extendible_dataset.cpp
   hdf5_error.cpp

@@ -6,6 +6,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -312,6 +314,91 @@ void ResultsFile::append_particles(const std::string& name, double t, const Eige
   for (std::size_t i = 0; i < fields.size(); ++i) s.field_data[i].append(row_major(fields[i]).data());
   s.time.append(&t);
   s.times.push_back(t);
+}
+
+namespace {
+// Reads dataset `path` of `file` as records along its first dimension.
+class RecordReader {
+public:
+  RecordReader(hid_t file, const std::string& path, const std::string& name) : name_(name), path_(path) {
+    if (H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0)
+      throw InputError(name_, path, "missing from the results of the run to continue");
+    ds_ = Hdf5Handle{Hdf5Error::check(H5Dopen2(file, path.c_str(), H5P_DEFAULT), name_, "cannot open " + path), H5Dclose};
+    Hdf5Handle space{Hdf5Error::check(H5Dget_space(ds_.get()), name_, "H5Dget_space"), H5Sclose};
+    dims_.resize(std::size_t(H5Sget_simple_extent_ndims(space.get())));
+    H5Sget_simple_extent_dims(space.get(), dims_.data(), nullptr);
+  }
+  hsize_t records() const { return dims_.empty() ? 0 : dims_[0]; }
+  std::vector<hsize_t> record_shape() const { return {dims_.begin() + 1, dims_.end()}; }
+  std::vector<double> read(hsize_t r) const {
+    const std::vector<hsize_t> shape = record_shape();
+    hsize_t size = 1;
+    for (hsize_t d : shape) size *= d;
+    std::vector<double> out(size);
+    std::vector<hsize_t> start(dims_.size(), 0), count(dims_);
+    start[0] = r, count[0] = 1;
+    Hdf5Handle fs{Hdf5Error::check(H5Dget_space(ds_.get()), name_, "H5Dget_space"), H5Sclose};
+    Hdf5Error::check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), name_,
+                     "H5Sselect_hyperslab " + path_);
+    Hdf5Handle ms{Hdf5Error::check(H5Screate_simple(1, &size, nullptr), name_, "H5Screate_simple"), H5Sclose};
+    Hdf5Error::check(H5Dread(ds_.get(), H5T_NATIVE_DOUBLE, ms.get(), fs.get(), H5P_DEFAULT, out.data()), name_,
+                     "cannot read " + path_);
+    return out;
+  }
+  // The records with time <= t_end (this dataset is a time series).
+  hsize_t count_until(double t_end) const {
+    const double eps = 1e-12 * std::max(1.0, std::abs(t_end));
+    hsize_t k = 0;
+    while (k < records() && read(k)[0] <= t_end + eps) ++k;
+    return k;
+  }
+
+private:
+  std::string name_, path_;
+  Hdf5Handle ds_;
+  std::vector<hsize_t> dims_;
+};
+}  // namespace
+
+ResultsFile::ProbeRows ResultsFile::copy_records_until(const fs::path& source, double t_end) {
+  require_phase(true, "copy_records_until");
+  const std::string src = source.string();
+  const hid_t id = H5Fopen(src.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw InputError(src, "", "cannot open the results of the run to continue: " + Hdf5Error::take_message());
+  Hdf5Handle file{id, H5Fclose};
+  auto copy = [&](const std::string& path, ExtendibleDataset& to, hsize_t k) {
+    const RecordReader from(file.get(), path, src);
+    if (from.record_shape() != to.record_shape() || from.records() < k)
+      throw InputError(src, path, "has another shape (or fewer records) than the run continued now writes");
+    for (hsize_t r = 0; r < k; ++r) to.append(from.read(r).data());
+  };
+  ProbeRows rows;
+  if (probes_declared_) {
+    const RecordReader time(file.get(), "/probes/time", src);
+    const hsize_t k = time.count_until(t_end);
+    std::optional<RecordReader> values;
+    if (probe_values_) values.emplace(file.get(), "/probes/values", src);
+    if (values && (values->record_shape() != probe_values_->record_shape() || values->records() < k))
+      throw InputError(src, "/probes/values", "has another shape (or fewer records) than the run continued now writes");
+    for (hsize_t r = 0; r < k; ++r) {
+      rows.t.push_back(time.read(r)[0]);
+      rows.values.push_back(values ? values->read(r) : std::vector<double>{});
+      append_probes(rows.t.back(), rows.values.back());
+    }
+  }
+  for (auto* m : {&meshes_, &particles_})
+    for (auto& [name, s] : *m) {
+      const RecordReader time(file.get(), s.group_path + "/time", src);
+      const hsize_t k = time.count_until(t_end);
+      for (std::size_t i = 0; i < s.fields.size(); ++i) copy(s.group_path + "/fields/" + s.fields[i].name, s.field_data[i], k);
+      if (s.positions) copy(s.group_path + "/positions", *s.positions, k);
+      for (hsize_t r = 0; r < k; ++r) {
+        const double t = time.read(r)[0];
+        s.time.append(&t);
+        s.times.push_back(t);
+      }
+    }
+  return rows;
 }
 
 void ResultsFile::flush() {

@@ -88,6 +88,15 @@ public:
   void append_particles(const std::string& name, double t, const Eigen::MatrixXd& positions,
                         const std::vector<Eigen::MatrixXd>& fields);
 
+  /// A restarted run: appends the records of `source` (the results.h5 of the run it continues) up
+  /// to time t_end, so that this file holds the whole run. Returns the copied probe rows (time,
+  /// values per probe). InputError naming `source` if it cannot be read or its shapes differ.
+  struct ProbeRows {
+    std::vector<double> t;
+    std::vector<std::vector<double>> values;  // per row
+  };
+  ProbeRows copy_records_until(const std::filesystem::path& source, double t_end);
+
   /// Make everything appended so far durable against a kill: H5Fflush, then rewrite the XDMF
   /// (atomically) and flush the CSV.
   void flush();

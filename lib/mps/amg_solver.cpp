@@ -75,6 +75,7 @@ struct AmgSolver::Hypre {
   HYPRE_Solver amg = nullptr, pcg = nullptr;
   int solves_since_setup = 0;
   long setups = 0;
+  CsrSystem setup_matrix;  // the matrix of the current hierarchy (archive(): a restart rebuilds it)
 
   ~Hypre() {
     int done = 0;
@@ -158,6 +159,33 @@ AmgSolver::AmgSolver(const AmgOptions& options) : h_(std::make_unique<Hypre>()) 
 AmgSolver::~AmgSolver() = default;
 long AmgSolver::setups() const { return h_->setups; }
 
+void AmgSolver::archive(StateArchive& a) {
+  auto& h = *h_;
+  int built = h.amg != nullptr && h.opt.setup_interval > 1;  // interval 1: every solve builds its own
+  a.value("hierarchy", built);
+  a.value("solves_since_setup", h.solves_since_setup);
+  a.value("setups", h.setups);
+  if (!built) return;
+  auto& m = h.setup_matrix;
+  a.value("n", m.n);
+  a.integers("row_start", m.row_start);
+  a.integers("col", m.col);
+  a.doubles("val", m.val);
+  if (!a.loading()) return;
+  a.expect_size("row_start", m.row_start.size(), static_cast<std::size_t>(m.n) + 1);
+  // col and val are buffers at least nonzeros() long (the assembly reuses them)
+  a.expect_size("col", std::min(m.col.size(), static_cast<std::size_t>(m.nonzeros())), static_cast<std::size_t>(m.nonzeros()));
+  a.expect_size("val", std::min(m.val.size(), static_cast<std::size_t>(m.nonzeros())), static_cast<std::size_t>(m.nonzeros()));
+  const int since = h.solves_since_setup;
+  const long setups = h.setups;
+  if (m.n != h.n) h.resize(m.n);
+  h.load_matrix(m);
+  h.build_hierarchy();
+  HYPRE_IJMatrixDestroy(h.a);
+  h.a = nullptr;
+  h.solves_since_setup = since, h.setups = setups;
+}
+
 SolveResult AmgSolver::solve(const CsrSystem& s, std::vector<double>& x, double tol, int maxit) {
   auto& h = *h_;
   SolveResult res;
@@ -171,7 +199,15 @@ SolveResult AmgSolver::solve(const CsrSystem& s, std::vector<double>& x, double 
   }
   if (s.n != h.n) h.resize(s.n);
   h.load_matrix(s);
-  if (!h.amg || h.solves_since_setup >= h.opt.setup_interval) h.build_hierarchy();
+  if (!h.amg || h.solves_since_setup >= h.opt.setup_interval) {
+    h.build_hierarchy();
+    if (h.opt.setup_interval > 1) {  // copy-assignment: the buffers are reused
+      h.setup_matrix.n = s.n;
+      h.setup_matrix.row_start = s.row_start;
+      h.setup_matrix.col = s.col;
+      h.setup_matrix.val = s.val;
+    }
+  }
   ++h.solves_since_setup;
   HYPRE_IJVectorSetValues(h.b, h.n, h.rows.data(), s.rhs.data());
   HYPRE_IJVectorSetValues(h.x, h.n, h.rows.data(), x.data());

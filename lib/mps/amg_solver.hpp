@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "mps/linear_solver.hpp"
 
 namespace mpsfem::mps {
@@ -30,6 +31,9 @@ public:
   SolveResult solve(const CsrSystem& a, std::vector<double>& x, double tolerance, int max_iterations);
   /// Hierarchies built so far (one per setup_interval solves).
   long setups() const;
+  /// The hierarchy's place in its reuse cycle and the matrix it was built from (kept for this), so
+  /// that a restarted run rebuilds the same hierarchy and solves as the run it continues.
+  void archive(StateArchive& a);
 
 private:
   struct Hypre;

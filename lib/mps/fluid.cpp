@@ -223,6 +223,52 @@ template <int dim> void Fluid<dim>::restore_state(const State& s) {
   step_ = s.step;
 }
 
+template <int dim> void Fluid<dim>::archive(StateArchive& a) {
+  if (!initialised_) initialise();  // sizes the buffers (and, loading, maps the ghosts) as a first step would
+  const std::size_t n = p_.size(), unknowns = x_solve_.size();
+  {
+    StateArchive::Scope particles(a, "particles");
+    a.vecs<dim>("position", p_.position);
+    a.expect_size("position", p_.position.size(), n);
+    a.vecs<dim>("velocity", p_.velocity);
+    a.expect_size("velocity", p_.velocity.size(), n);
+    a.doubles("pressure", p_.pressure);
+    a.expect_size("pressure", p_.pressure.size(), n);
+    a.doubles("number_density", p_.number_density);
+    a.expect_size("number_density", p_.number_density.size(), n);
+    std::vector<ParticleType> type = p_.type;
+    a.enums("type", type);
+    a.expect_size("type", type.size(), n);
+    // the boundary block's layout is the case's: a checkpoint of another scene must not slip in
+    for (std::size_t i = 0; a.loading() && i < boundary_count_; ++i)
+      if (type[i] != p_.type[i])
+        throw InputError(a.file(), "fluid/particles/type", "boundary particle " + std::to_string(i) +
+                                                               " has another type than the case builds (another scene?)");
+    p_.type = type;
+    a.bytes("surface", p_.surface);
+    a.expect_size("surface", p_.surface.size(), n);
+    a.integers("group", p_.group);
+    a.expect_size("group", p_.group.size(), n);
+    a.int64s("id", p_.id);
+    a.expect_size("id", p_.id.size(), n);
+  }
+  a.doubles("ppe_solution", x_solve_);
+  a.expect_size("ppe_solution", x_solve_.size(), unknowns);
+  {
+    StateArchive::Scope neighbours(a, "neighbors");
+    nb_.archive(a);
+  }
+  a.value<dim>("domain_min", prm_.domain_min);
+  a.value<dim>("domain_max", prm_.domain_max);
+  {
+    StateArchive::Scope solver(a, "ppe_solver");
+    solver_.archive(a);
+  }
+  a.value("time", time_);
+  a.value("step", step_);
+  if (a.loading()) saved_at_ = super_at_ = last_solution_key_ = StepKey{};  // no retry of a step before the restart
+}
+
 template <int dim> double Fluid<dim>::stable_dt() const {
   if (prm_.dt_fixed > 0) return prm_.dt_fixed;
   double u2 = 0;

@@ -175,6 +175,10 @@ public:
   /// state() into an existing State, reusing its buffers (no allocation once sized).
   void save_state(State& s);
   void restore_state(const State& s);
+  /// What a restarted run continues from (lib/core/state_archive.hpp): State's contents (every
+  /// particle array, the neighbour lists, the PPE warm start, time, step) and the domain bounds.
+  /// Loading needs the fluid as the case builds it (same particle count).
+  void archive(StateArchive& a);
   const Particles<dim>& particles() const { return p_; }
   /// Mutable state, for tests and drivers that need to edit particles directly.
   Particles<dim>& mutable_particles() { return p_; }

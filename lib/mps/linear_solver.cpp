@@ -32,6 +32,9 @@ LinearSolver::~LinearSolver() = default;
 LinearSolver::LinearSolver(LinearSolver&&) noexcept = default;
 LinearSolver& LinearSolver::operator=(LinearSolver&&) noexcept = default;
 long LinearSolver::symbolic_reuses() const { return eigen_->reuses; }
+void LinearSolver::archive(StateArchive& a) {
+  if (amg_) amg_->archive(a);  // the other solvers keep no state between solves that changes an answer
+}
 
 double relative_residual(const CsrSystem& a, const std::vector<double>& x) {
   double rr = 0, bb = 0;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "mps/parameters.hpp"
 
 namespace mpsfem::mps {
@@ -38,6 +39,8 @@ public:
   PpeSolver kind() const { return kind_; }
   /// Times the CHOLMOD symbolic analysis was skipped because the pattern was unchanged.
   long symbolic_reuses() const;
+  /// What carries over between solves (the AMG hierarchy's reuse cycle), for a restarted run.
+  void archive(StateArchive& a);
 
 private:
   PpeSolver kind_;

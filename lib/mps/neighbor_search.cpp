@@ -148,6 +148,29 @@ void NeighborSearch<dim>::build_from(const NeighborSearch& super, const std::vec
   built_ = true;
 }
 
+template <int dim> void NeighborSearch<dim>::archive(StateArchive& a) {
+  a.value("cell", cell_);
+  a.value("r_small2", r_small2_);
+  a.value("r_large2", r_large2_);
+  a.value<dim>("origin", origin_);
+  std::vector<long> ncell(ncell_, ncell_ + 3);
+  a.integers("ncell", ncell);
+  a.expect_size("ncell", ncell.size(), 3);
+  std::copy(ncell.begin(), ncell.end(), ncell_);
+  a.uint32s("cell_start", cell_start_);
+  a.uint32s("sorted", sorted_);
+  a.uint32s("cell_of", cell_of_);
+  a.uint32s("list", list_);
+  a.integers("n_small", n_small_);
+  a.integers("n_large", n_large_);
+  a.value("capacity", capacity_);
+  a.value("built", built_);
+  if (a.loading()) {
+    a.expect_size("n_large", n_large_.size(), n_small_.size());
+    a.expect_size("list", list_.size(), n_small_.size() * static_cast<std::size_t>(capacity_));
+  }
+}
+
 template class NeighborSearch<2>;
 template class NeighborSearch<3>;
 

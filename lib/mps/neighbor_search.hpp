@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/vec.hpp"
 
 namespace mpsfem::mps {
@@ -43,6 +44,10 @@ public:
     n_small_[i] = kept_small;
     n_large_[i] = kept;
   }
+
+  /// The lists and their grid, saved or loaded whole (a restarted run's viscous term reads the
+  /// previous step's lists, and a fresh build would order them differently).
+  void archive(StateArchive& a);
 
   /// Linear index of the cell of the last build's grid that contains x (for cache reordering).
   std::uint64_t cell_key(const Vec<dim>& x) const;

@@ -30,6 +30,8 @@ TimeControl read_time(Section t, bool has_fluid) {
   }
   c.output_interval = t.quantity("output_interval", "s", c.end / 50.0, Range::positive());
   c.probe_interval = t.quantity("probe_interval", "s", c.dt > 0 ? c.dt : c.dt_max, Range::positive());
+  // wall-clock time between checkpoints (a restart continues from the last; 0: only when interrupted)
+  c.checkpoint_wall_interval = t.quantity("checkpoint_wall_interval", "s", 1800.0, Range::non_negative());
   return c;
 }
 

@@ -36,6 +36,9 @@ struct RunResult {
   bool failed = false;
   bool interrupted = false;
   std::string failure;
+  // A restarted run: the step it continued from (the stage times cover the steps since; the wall
+  // time and the iteration counts cover the whole run). -1: not restarted.
+  long restarted_at_step = -1;
 };
 
 }  // namespace mpsfem::scene

@@ -12,6 +12,8 @@
 #include "core/interrupt.hpp"
 #include "core/peak_memory.hpp"
 #include "core/progress.hpp"
+#include "io/checkpoint_file.hpp"
+#include "io/killed_file_recovery.hpp"
 #include "io/results_file.hpp"
 
 namespace mpsfem::scene {
@@ -36,6 +38,40 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
      << (o.trial_velocity == coupling::SubiterationOptions::TrialVelocity::mean ? "(x~ - x_n)/dt" : "Newmark") << ")";
   return os.str();
 }
+// The resolved parameters as lines, without the ones that do not change the solution.
+std::vector<std::string> physics_lines(const std::string& toml) {
+  std::vector<std::string> out;
+  std::istringstream in(toml);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("checkpoint_wall_interval", 0) != 0) out.push_back(line);
+  return out;
+}
+
+// A checkpoint continues only the run that wrote it: same case, tier, parameters and (unless the
+// user says otherwise) code. Checked before anything is loaded or written.
+void check_identity(const io::CheckpointReader& ck, const RunOptions& o) {
+  const std::string f = ck.file();
+  if (const auto c = ck.attribute("case"); c != o.case_name)
+    throw InputError(f, "case", "written by case '" + c + "', not by '" + o.case_name + "'");
+  if (const auto t = ck.attribute("tier"); t != o.tier)
+    throw InputError(f, "tier", "written at tier '" + t + "', this run is tier '" + o.tier + "'");
+  const auto then = physics_lines(ck.attribute("parameters_toml")), now = physics_lines(o.parameters_toml);
+  if (then != now) {
+    std::ostringstream os;
+    os << "written with other resolved parameters than the case gives now (same case file, --tier and --set?):";
+    int shown = 0;
+    for (std::size_t k = 0; k < std::max(then.size(), now.size()) && shown < 3; ++k) {
+      const std::string a = k < then.size() ? then[k] : "(end)", b = k < now.size() ? now[k] : "(end)";
+      if (a != b) os << (shown++ ? ";" : "") << " '" << a << "' there, '" << b << "' now";
+    }
+    throw InputError(f, "parameters_toml", os.str());
+  }
+  if (const auto r = ck.attribute("revision"); r != code_revision() && !o.any_revision)
+    throw InputError(f, "revision", "written by code revision " + r + ", this binary is " + code_revision() +
+                                        ": rebuild that revision, or continue anyway with --any-revision (the run "
+                                        "then mixes two versions of the code)");
+}
+
 }  // namespace
 
 template <int dim>
@@ -337,6 +373,57 @@ std::vector<std::string> SceneSimulation<dim>::active_stages() const {
 }
 
 template <int dim>
+void SceneSimulation<dim>::archive(StateArchive& a, LoopState& loop) {
+  {
+    StateArchive::Scope s(a, "run");
+    a.value("t", loop.t);
+    a.value("step", loop.step);
+    a.value("next_probe", loop.next_probe);
+    a.value("next_output", loop.next_output);
+    a.value("wall_time_s", loop.wall_time_s);
+    a.value("newton_iterations", newton_iterations_);
+    a.value("ppe_iterations", ppe_iterations_);
+    a.value("fluid_solves", fluid_solves_);
+    const std::size_t n = structure_window_dt_.size();
+    a.doubles("structure_window_dt", structure_window_dt_);
+    a.expect_size("structure_window_dt", structure_window_dt_.size(), n);
+  }
+  if (fluid_) {
+    StateArchive::Scope s(a, "fluid");
+    fluid_->archive(a);
+  }
+  for (auto& s : structures_) {
+    StateArchive::Scope scope(a, "structure/" + s.name);
+    s.model->archive(a);
+  }
+  for (auto& c : couplings_) {
+    StateArchive::Scope scope(a, "coupling/" + c.name);
+    c.interface->archive(a);
+    a.value("halved_steps", c.halved_steps);
+    a.value("unconverged_steps", c.unconverged_steps);
+    a.value("subiterations", c.subiterations);
+    a.value("subiteration_residual", c.subiteration_residual);
+  }
+  if (accelerator_) {
+    StateArchive::Scope s(a, "accelerator");
+    accelerator_->archive(a);
+  }
+}
+
+template <int dim>
+void SceneSimulation<dim>::write_checkpoint(const RunOptions& o, io::ResultsFile& out, LoopState loop) {
+  auto scope = timer_.scope(stage_output_);
+  out.flush();  // every record up to loop.t is on disk before the checkpoint says so
+  io::CheckpointWriter w(o.out_dir / "checkpoint.h5");
+  w.set_attribute("case", o.case_name);
+  w.set_attribute("tier", o.tier);
+  w.set_attribute("parameters_toml", o.parameters_toml);
+  w.set_attribute("revision", code_revision());
+  archive(w, loop);
+  w.commit();
+}
+
+template <int dim>
 void SceneSimulation<dim>::declare_output(io::ResultsFile& out) const {
   std::vector<std::string> names, units;
   for (const auto& p : probes_) names.push_back(p.name), units.push_back(p.unit);
@@ -391,10 +478,33 @@ void SceneSimulation<dim>::write_snapshot(io::ResultsFile& out, double t) const 
 template <int dim>
 RunResult SceneSimulation<dim>::run(const RunOptions& o) {
   namespace fs = std::filesystem;
+  // Again here: set-up may replace the handlers (Open MPI's, started with the AMG solver, turns
+  // SIGTERM back into an immediate exit, which would lose the checkpoint).
+  install_interrupt_handler();
+  const fs::path checkpoint = o.out_dir / "checkpoint.h5", results = o.out_dir / "results.h5",
+                 before_restart = o.out_dir / "results.before_restart.h5";
+  LoopState loop;
+  loop.next_probe = time_.probe_interval, loop.next_output = time_.output_interval;
+  if (o.restart) {
+    // Everything is checked and loaded before a file is touched.
+    io::CheckpointReader ck(checkpoint);
+    check_identity(ck, o);
+    archive(ck, loop);
+    // The results so far move aside, and the new file takes their records up to the checkpoint (a
+    // restart that dies while copying finds them there again).
+    if (!fs::exists(before_restart)) {
+      if (!fs::exists(results)) throw InputError(results.string(), "", "missing: the run to continue has no results");
+      fs::rename(results, before_restart);
+    }
+    io::recover_killed_file(before_restart);
+  } else if (fs::exists(checkpoint)) {
+    throw InputError(checkpoint.string(), "", "the checkpoint of an unfinished run: continue it with --restart " +
+                                                  o.out_dir.string() + ", or delete it (or choose another --out) to start afresh");
+  }
   fs::create_directories(o.out_dir);
   std::ofstream(o.out_dir / "parameters.toml") << "# resolved parameters (SI) of " << o.case_name << ", tier "
                                                 << o.tier << "\n" << o.parameters_toml;
-  io::ResultsFile out(o.out_dir / "results.h5");
+  io::ResultsFile out(results);
   out.set_attribute("case", o.case_name);
   out.set_attribute("tier", o.tier);
   out.set_attribute("parameters_toml", o.parameters_toml);
@@ -423,14 +533,40 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
   auto start = std::chrono::steady_clock::now();
   std::vector<StageTimer::Row> fluid_warmup;  // the fluid's stage times at the end of the warm-up
   Progress progress(time_.end, o.label);
-  sample(0.0);
-  write_snapshot(out, 0.0);
-  out.flush();
-  long step = 0;
-  double t = 0.0;
+  if (o.restart) {
+    const auto rows = out.copy_records_until(before_restart, loop.t);
+    for (std::size_t r = 0; r < rows.t.size(); ++r)
+      for (std::size_t k = 0; k < probes_.size(); ++k) {
+        auto& series = result.probes[probes_[k].name];
+        series.t.push_back(rows.t[r]);
+        series.y.push_back(rows.values[r][k]);
+      }
+    out.flush();
+    fs::remove(before_restart);
+    result.restarted_at_step = loop.step;
+    std::cerr << "restarted from " << checkpoint.string() << ": step " << loop.step << ", t = " << loop.t << " s ("
+              << rows.t.size() << " probe rows kept)\n";
+  } else {
+    sample(0.0);
+    write_snapshot(out, 0.0);
+    out.flush();
+  }
+  long& step = loop.step;
+  double& t = loop.t;
   // Probes and snapshots fall due by time, so that an adaptive step keeps their spacing.
-  double next_probe = time_.probe_interval, next_output = time_.output_interval;
+  double& next_probe = loop.next_probe;
+  double& next_output = loop.next_output;
   const double eps = 1e-9 * time_.end;
+  const double wall_before = loop.wall_time_s;
+  const double checkpoint_every = o.checkpoint_interval_s >= 0 ? o.checkpoint_interval_s : time_.checkpoint_wall_interval;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto checkpoint_now = [&] {
+    LoopState s = loop;
+    s.wall_time_s = wall_before + elapsed();
+    write_checkpoint(o, out, s);
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
   try {
     while (t < time_.end - eps && (o.max_steps == 0 || step < o.max_steps)) {
       const double dt = next_dt(t);
@@ -456,8 +592,18 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
         while (next_output <= t + eps) next_output += time_.output_interval;
       }
       if (o.progress) progress.update(t, step);
-      if (interrupt_requested())
-        throw Interrupted("interrupted at step " + std::to_string(step) + ", t = " + std::to_string(t) + " s");
+      const bool interrupted = interrupt_requested();
+      if (interrupted || (checkpoint_every > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                                               last_checkpoint).count() >= checkpoint_every))
+        checkpoint_now();
+      if (interrupted)
+        throw Interrupted("interrupted at step " + std::to_string(step) + ", t = " + std::to_string(t) +
+                          " s; checkpoint written: " + (o.out_dir / "checkpoint.h5").string());
+    }
+    if (t >= time_.end - eps) {
+      fs::remove(checkpoint);  // finished: nothing to continue
+    } else if (o.max_steps > 0 && step >= o.max_steps && o.checkpoint_at_max_steps) {
+      checkpoint_now();
     }
   } catch (const NumericalError& e) {
     result.failed = true;
@@ -470,7 +616,7 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
   if (o.progress) progress.finish(t, step);
   result.steps = step - (o.warmup_steps > 0 && step >= o.warmup_steps ? o.warmup_steps : 0);
   result.simulated_time_s = t;
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_time_s = wall_before + elapsed();
   result.stages.clear();
   if (fluid_) {
     const auto& rows = fluid_->timer().rows();

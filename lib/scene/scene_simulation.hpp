@@ -15,6 +15,9 @@
 namespace mpsfem::io {
 class ResultsFile;
 }
+namespace mpsfem {
+class StateArchive;
+}
 
 namespace mpsfem::scene {
 
@@ -24,6 +27,7 @@ struct TimeControl {
   double dt_max = 0.0;           // [s] ceiling of the adaptive step
   double output_interval = 0.0;  // [s] between field snapshots
   double probe_interval = 0.0;   // [s] between probe samples
+  double checkpoint_wall_interval = 0.0;  // [s] of wall-clock time between checkpoints; 0: only on an interrupt
 };
 
 template <int dim>
@@ -60,6 +64,15 @@ private:
   double next_dt(double t) const;
   /// In a rolling frame: structure k's apparent body force for its next step, which ends at t_next.
   void apply_frame_load(std::size_t k, double t_next);
+  // The time loop's own state, kept in a checkpoint with the components'.
+  struct LoopState {
+    double t = 0, next_probe = 0, next_output = 0;
+    long step = 0;
+    double wall_time_s = 0;  // of the run before this process (a restarted run's earlier parts)
+  };
+  /// Everything a restarted run continues from (lib/core/state_archive.hpp), saved or loaded.
+  void archive(StateArchive& a, LoopState& loop);
+  void write_checkpoint(const RunOptions& o, io::ResultsFile& out, LoopState loop);
   void declare_output(io::ResultsFile& out) const;
   void write_snapshot(io::ResultsFile& out, double t) const;
 

@@ -21,6 +21,15 @@ struct RunOptions {
   // time restart after warmup_steps, so that start-up costs stay out of the figures.
   long max_steps = 0;
   long warmup_steps = 0;
+  // Checkpoints (out_dir/checkpoint.h5): every checkpoint_interval_s of wall-clock time (< 0: the
+  // case's [time] checkpoint_wall_interval; 0: none) and when interrupted (SIGINT/SIGTERM).
+  double checkpoint_interval_s = -1;
+  // Continue the run in out_dir from its checkpoint: the case, tier and resolved parameters must be
+  // the checkpoint's (InputError otherwise, before anything is written), and so must the code
+  // revision unless any_revision. results.h5 and probes.csv keep the records up to the checkpoint.
+  bool restart = false;
+  bool any_revision = false;
+  bool checkpoint_at_max_steps = true;  // a run stopped by max_steps can be continued (benchmarks: off)
 };
 
 class Simulation {

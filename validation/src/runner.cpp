@@ -80,8 +80,39 @@ void check_probe_names(const Plan& plan, const Run& base, const fs::path& case_f
   for (const auto& f : plan.figures) check("validation.figures." + f.name + ".probe", f.probe);
 }
 
+void load(Run& r, const fs::path& folder);
+
+// What a run folder holds for --restart (and, without it, whether it is safe to run into).
+enum class FolderState { fresh, unfinished, finished };
+FolderState folder_state(const fs::path& dir) {
+  if (fs::exists(dir / "checkpoint.h5")) return FolderState::unfinished;
+  if (fs::exists(dir / "run.toml") && fs::exists(dir / "probes.csv")) return FolderState::finished;
+  return FolderState::fresh;
+}
+
+// Without --restart, a folder holding an unfinished run's checkpoint stops the command before any
+// run starts (its hours of work are not overwritten); with it, the runs that finished are taken
+// as they are. Called after every input is checked, before the first run.
+void check_run_folders(const ValidateOptions& o, const std::vector<std::pair<Run*, fs::path>>& runs) {
+  for (const auto& [r, dir] : runs) {
+    const FolderState s = folder_state(dir);
+    if (!o.restart && s == FolderState::unfinished)
+      throw InputError((dir / "checkpoint.h5").string(), "",
+                       "run '" + r->name + "' was interrupted here: continue with --restart (the same command, "
+                       "and --out " + o.out_dir.string() + "), or delete the folder to start afresh");
+    if (o.restart && s == FolderState::finished) load(*r, dir);  // parameters checked now, not after hours
+  }
+}
+
 void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
+  if (o.restart && folder_state(dir) == FolderState::finished) {
+    std::cerr << "   finished before: taken from " << dir.string() << "\n";
+    return;  // loaded by check_run_folders
+  }
   scene::RunOptions ro;
+  ro.restart = o.restart && folder_state(dir) == FolderState::unfinished;
+  ro.any_revision = o.any_revision;
+  ro.checkpoint_interval_s = o.checkpoint_interval_s;
   ro.out_dir = dir;
   ro.label = r.name;
   ro.progress = o.progress;
@@ -652,6 +683,11 @@ int validate(const ValidateOptions& o) {
     return 0;
   }
 
+  if (!from) {
+    std::vector<std::pair<Run*, fs::path>> folders;
+    for (auto& r : runs) folders.emplace_back(&r, o.out_dir / r.name);
+    check_run_folders(o, folders);
+  }
   std::cerr << "resolved parameters of the base run (SI; also in <out>/base/parameters.toml):\n"
             << runs.front().file->resolved_toml();
 
@@ -811,6 +847,11 @@ int sweep(const SweepOptions& so) {
   }
   References refs(plan, o);
   refs.check(used_references(plan, true, false));
+  {
+    std::vector<std::pair<Run*, fs::path>> folders;
+    for (std::size_t k = 0; k < runs.size(); ++k) folders.emplace_back(&runs[k], o.out_dir / ("variant_" + std::to_string(k)));
+    check_run_folders(o, folders);
+  }
   fs::create_directories(o.out_dir);
   std::vector<const MetricSpec*> metrics;
   for (const auto& m : plan.metrics)

@@ -22,6 +22,12 @@ struct ValidateOptions {
   bool progress = true;
   /// --check: build every run and read every reference it needs, then stop (nothing run or written)
   bool check_only = false;
+  /// --restart: continue an interrupted validate (or sweep) in out_dir. A run whose folder holds a
+  /// checkpoint continues from it; one that finished (run.toml, no checkpoint) is taken as it is,
+  /// after its parameters are checked as --from checks them; the others run.
+  bool restart = false;
+  bool any_revision = false;          // with restart: checkpoints of another code revision too
+  double checkpoint_interval_s = -1;  // < 0: the case's time.checkpoint_wall_interval
 };
 
 /// 0 when every gate passes, 1 when one fails. Bad input throws InputError before anything is
