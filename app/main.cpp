@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
   bool check_only = false;
   validate->add_flag("--check", check_only,
                      "build every run and read every reference it needs, then stop: nothing is run or written");
+  std::string plan_json;
+  validate->add_option("--plan-json", plan_json, "with --check: write every run's size and time span to this JSON file");
   validate->add_option("--from", from,
                        "re-evaluate an earlier validate's output folder (or one run's folder, as the base run) "
                        "without running: metrics, gates, tables, figures (default --out: that folder)");
@@ -247,6 +249,7 @@ int main(int argc, char** argv) {
     if (validate->parsed()) {
       vo.from_dir = from;
       vo.check_only = check_only;
+      vo.plan_json = plan_json;
       return validation::validate(vo);
     }
     validation::SweepOptions so;

@@ -134,6 +134,13 @@ add_test(NAME restart.antoci_gate
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(restart.dam_break restart.antoci_gate PROPERTIES LABELS acceptance TIMEOUT 300)
 
+# The one command for the paper (issue #16), end to end on the cantilever's ci tier.
+add_test(NAME reproduce.cantilever_ci
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/reproduce_test.sh ${MPSFEM_PYTHON} $<TARGET_FILE:mpsfem>
+                 ${PROJECT_BINARY_DIR}/reproduce_cantilever_ci
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reproduce.cantilever_ci PROPERTIES LABELS acceptance TIMEOUT 600)
+
 # Fuzzed inputs (issue #17): 1 000 malformed inputs derived from the shipped cases (tests/fuzz):
 # each must end in exit 2 naming its file, or in a run that starts correctly; never a crash, a
 # hang or an internal error.

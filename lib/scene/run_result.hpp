@@ -39,6 +39,7 @@ struct RunResult {
   // A restarted run: the step it continued from (the stage times cover the steps since; the wall
   // time and the iteration counts cover the whole run). -1: not restarted.
   long restarted_at_step = -1;
+  std::string revision;  // the code revision that ran it (a restarted run: the last part's)
 };
 
 }  // namespace mpsfem::scene

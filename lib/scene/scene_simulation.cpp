@@ -515,6 +515,7 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
 
   RunResult result;
   result.out_dir = o.out_dir.string();
+  result.revision = code_revision();
   result.active_stages = active_stages();
   result.size = size();
   for (const auto& p : probes_) result.probe_names.push_back(p.name);

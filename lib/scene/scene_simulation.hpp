@@ -39,6 +39,7 @@ public:
 
   RunResult run(const RunOptions& options) override;
   double end_time() const override { return time_.end; }
+  double dt_ceiling() const override { return time_.dt > 0 ? time_.dt : time_.dt_max; }
   RunSize size() const override;
   std::vector<std::string> active_stages() const override;
   std::vector<std::string> probe_names() const override {

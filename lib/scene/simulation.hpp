@@ -40,6 +40,8 @@ public:
   /// readable), and the result says failed/interrupted with the diagnostic.
   virtual RunResult run(const RunOptions& options) = 0;
   virtual double end_time() const = 0;
+  /// The fixed time step, or the ceiling of the adaptive one [s] (cost estimates).
+  virtual double dt_ceiling() const = 0;
   virtual RunSize size() const = 0;
   /// One line per active component and stage, for the run log.
   virtual std::vector<std::string> active_stages() const = 0;

@@ -79,6 +79,7 @@ toml::table run_summary(const scene::RunResult& r) {
                 {"peak_memory_mib", r.peak_memory_mib},
                 {"failed", r.failed}};
   if (r.failed) t.insert("failure", r.failure);
+  if (!r.revision.empty()) t.insert("revision", r.revision);
   if (r.restarted_at_step >= 0) t.insert("restarted_at_step", r.restarted_at_step);  // wall_time_s: all its parts
   return t;
 }
@@ -99,6 +100,7 @@ scene::RunResult run_summary_from(const toml::table& t) {
   r.failed = t["failed"].value<bool>().value_or(false);
   r.failure = t["failure"].value<std::string>().value_or("");
   r.restarted_at_step = count("restarted_at_step", -1);
+  r.revision = t["revision"].value<std::string>().value_or("");
   return r;
 }
 

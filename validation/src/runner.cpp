@@ -100,7 +100,15 @@ void check_run_folders(const ValidateOptions& o, const std::vector<std::pair<Run
       throw InputError((dir / "checkpoint.h5").string(), "",
                        "run '" + r->name + "' was interrupted here: continue with --restart (the same command, "
                        "and --out " + o.out_dir.string() + "), or delete the folder to start afresh");
-    if (o.restart && s == FolderState::finished) load(*r, dir);  // parameters checked now, not after hours
+    if (o.restart && s == FolderState::finished) {
+      load(*r, dir);  // parameters checked now, not after hours
+      const std::string& rev = r->result.revision;
+      if (rev != scene::code_revision() && !o.any_revision)
+        throw InputError((dir / "run.toml").string(), "revision",
+                         "run '" + r->name + "' finished with code revision " + (rev.empty() ? "(not recorded)" : rev) +
+                             ", this binary is " + scene::code_revision() +
+                             ": take it anyway with --any-revision, or delete the folder to run it again");
+    }
   }
 }
 
@@ -677,6 +685,20 @@ int validate(const ValidateOptions& o) {
   refs.check(used_references(plan, false, true));
   const bool from = !o.from_dir.empty();
   if (from) load_all(runs, o.from_dir);
+  if (o.check_only && !o.plan_json.empty()) {
+    toml::array list;
+    for (const auto& r : runs) {
+      const auto size = r.sim->size();
+      list.push_back(toml::table{{"name", r.name},
+                                 {"fluid_particles", size.fluid_particles},
+                                 {"boundary_particles", size.boundary_particles},
+                                 {"structure_dofs", size.structure_dofs},
+                                 {"end_time_s", r.sim->end_time()},
+                                 {"dt_ceiling_s", r.sim->dt_ceiling()}});
+    }
+    write_text(o.plan_json, to_json(toml::table{{"case", o.case_file.parent_path().filename().string()},
+                                                {"tier", o.tier}, {"runs", list}}));
+  }
   if (o.check_only) {
     std::cout << o.case_file.string() << " (tier " << o.tier << "): " << runs.size()
               << " run(s) built and every reference they need read: inputs OK\n";

@@ -22,6 +22,8 @@ struct ValidateOptions {
   bool progress = true;
   /// --check: build every run and read every reference it needs, then stop (nothing run or written)
   bool check_only = false;
+  /// With check_only: also write every run's size and time span here as JSON (for cost estimates).
+  std::filesystem::path plan_json;
   /// --restart: continue an interrupted validate (or sweep) in out_dir. A run whose folder holds a
   /// checkpoint continues from it; one that finished (run.toml, no checkpoint) is taken as it is,
   /// after its parameters are checked as --from checks them; the others run.
