@@ -1,11 +1,11 @@
 # Builds a Simulation from a case file: reads every table strictly and creates only the
 # components the scene names.
-find_package(Git QUIET)
-set(MPSFEM_REVISION "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} describe --always --dirty
-                  OUTPUT_VARIABLE MPSFEM_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
+# The code revision, taken at every build (cmake/MpsfemRevision.cmake), not only at configure time.
+add_custom_target(mpsfem_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/revision.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/MpsfemRevision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/revision.hpp
+  COMMENT "code revision")
 
 add_library(mpsfem_scene STATIC
   build.cpp
@@ -19,7 +19,8 @@ add_library(mpsfem_scene STATIC
   underpass_check.cpp
   scene_checks.cpp)
 target_link_libraries(mpsfem_scene PUBLIC mpsfem_core mpsfem_fem mpsfem_mps mpsfem_io mpsfem_coupling)
-target_compile_definitions(mpsfem_scene PRIVATE MPSFEM_REVISION="${MPSFEM_REVISION}")
+add_dependencies(mpsfem_scene mpsfem_revision)
+target_include_directories(mpsfem_scene PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 if(MPSFEM_BUILD_TESTS)
   mpsfem_add_unit_test(scene_unit_tests SOURCES tests/test_scene_checks.cpp tests/test_scene_subiteration.cpp tests/test_scene_walls.cpp LIBS mpsfem_scene)

@@ -8,6 +8,7 @@
 #include "scene/scene_simulation.hpp"
 #include "scene/simulation.hpp"
 
+#include "revision.hpp"  // generated at build time: lib/scene/CMakeLists.txt
 #ifndef MPSFEM_REVISION
 #define MPSFEM_REVISION "unknown"
 #endif
