@@ -7,13 +7,15 @@
 1. Plans: `mpsfem validate CASE --tier T --check --plan-json` builds every run of every case (bad
    input stops here, before anything runs) and reports its size (particles, FE dofs) and time span.
 2. Estimates the cost of each case and the total from a cost model, and prints it:
-       wall time of a run = c_case * (fluid + boundary particles + FE dofs) * steps,
-       steps = (end time / dt ceiling) * s_case      (s_case >= 1: the Courant limit's extra steps)
-   c_case (seconds per unit-step, every sub-iteration and halving included) and s_case are
-   calibrated on the case's own measured runs: the newest finished runs in the report folder (any
-   tier: --calibrate-tier ci runs the ci tier first when there is none), or, for a case never run on
-   this machine, the project's fallback constants (FALLBACK below, measured in session 11, 2
-   threads). After the runs the report sets each estimate beside the measured wall time.
+       wall time of a run = c * (fluid + boundary particles + FE dofs) * steps * k,
+       steps = (end time / dt ceiling) * s
+   c: seconds per unit and fluid solve (one fluid step solved: a sub-iteration or a halved step's
+   try counts as one), k: fluid solves per step (the sub-iterations; 1 without coupling or for the
+   structure alone, whose "solve" is its step), s >= 1: steps per nominal step (the Courant limit's
+   extra steps). All three are calibrated per case on its own finished runs in the report folder
+   (any tier; --calibrate-tier ci runs the ci tier first where there are none), else taken from the
+   fallback constants below (measured in sessions 10-11, 2 threads). The report sets every estimate
+   beside the measured wall time.
 3. Runs each case with `mpsfem validate CASE --tier T --restart report/CASE-T`: runs that finished
    before (same resolved parameters and code revision, checked by mpsfem) are taken as they are,
    interrupted ones continue from their checkpoints (bit for bit), the others run. So an interrupted
@@ -43,7 +45,8 @@ PAPER_SECTION = {"cantilever": "§4.1, Fig. 9", "hydrostatic_plate": "§4.2, Tab
 # dofs (session 10, 2 threads) for the coupled cases; the dam break's bench (~390 k particle-steps/s,
 # s taken as 1) for the fluid alone; the cantilever's ci base run (2.4 s, 1 000 fixed steps, 1 458
 # dofs) for the structure alone.
-FALLBACK = {"coupled": (1.17e-5, 2.97), "fluid": (2.6e-6, 1.0), "structure": (1.6e-6, 1.0)}
+# (c, s, k): antoci_gate's 5.09 fluid solves per step give c = 302.7 / (10 894 * 2 373 * 5.09).
+FALLBACK = {"coupled": (2.30e-6, 2.97, 5.09), "fluid": (2.6e-6, 1.0, 1.0), "structure": (1.6e-6, 1.0, 1.0)}
 
 
 def kind_of(run):
@@ -92,25 +95,29 @@ def measured_runs(out_dir, case):
                         values[k] = v.strip('"')
             if values.get("failed") == "true" or "wall_time_s" not in values:
                 continue
-            found.append((run, {"wall_time_s": float(values["wall_time_s"]), "steps": float(values["steps"])}))
+            steps = float(values["steps"])
+            solves = float(values.get("fluid_solves", 0)) or steps  # the structure alone: one solve a step
+            found.append((run, {"wall_time_s": float(values["wall_time_s"]), "steps": steps, "solves": solves}))
     return found
 
 
 def calibrate(out_dir, case, runs):
-    """c (s per unit-step) and s (steps per nominal step) of a case, and how they were obtained."""
+    """c (s per unit-solve), s (steps per nominal step), k (solves per step), and how obtained."""
     measured = measured_runs(out_dir, case)
     if measured:
-        work = sum(units_of(r) * m["steps"] for r, m in measured)
+        work = sum(units_of(r) * m["solves"] for r, m in measured)
         c = sum(m["wall_time_s"] for _, m in measured) / work if work > 0 else 0.0
         nominal = sum(nominal_steps(r) for r, _ in measured)
-        s = sum(m["steps"] for _, m in measured) / nominal if nominal > 0 else 1.0
-        return c, max(s, 1.0), f"{len(measured)} measured run(s) of this case on this machine"
-    c, s = FALLBACK[kind_of(runs[0])]
-    return c, s, f"fallback constants ({kind_of(runs[0])}: no run of this case measured here yet)"
+        steps = sum(m["steps"] for _, m in measured)
+        s = steps / nominal if nominal > 0 else 1.0
+        k = sum(m["solves"] for _, m in measured) / steps if steps > 0 else 1.0
+        return c, max(s, 1.0), k, f"{len(measured)} measured run(s) of this case on this machine"
+    c, s, k = FALLBACK[kind_of(runs[0])]
+    return c, s, k, f"fallback constants ({kind_of(runs[0])}: no run of this case measured here yet)"
 
 
-def estimate(runs, c, s):
-    return sum(c * units_of(r) * nominal_steps(r) * s for r in runs)
+def estimate(runs, c, s, k):
+    return sum(c * units_of(r) * nominal_steps(r) * s * k for r in runs)
 
 
 def hms(seconds):
@@ -183,14 +190,14 @@ def main():
                 plan_case(a.mpsfem, case, a.calibrate_tier, env, out)
                 run_case(a, case, a.calibrate_tier, env, out)
     estimates = {}
-    print(f"\nestimated cost at tier {a.tier} (model: c * units * steps; units = particles + FE dofs):")
+    print(f"\nestimated cost at tier {a.tier} (model: c * units * steps * k; units = particles + FE dofs):")
     print(f"| case | runs | units (largest run) | nominal steps (largest) | calibration | estimate |\n|---|---|---|---|---|---|")
     for case, runs in plans.items():
-        c, s, how = calibrate(out, case, runs)
-        estimates[case] = {"estimate_s": estimate(runs, c, s), "c": c, "s": s, "calibration": how}
+        c, s, k, how = calibrate(out, case, runs)
+        estimates[case] = {"estimate_s": estimate(runs, c, s, k), "c": c, "s": s, "k": k, "calibration": how}
         big = max(runs, key=lambda r: units_of(r) * nominal_steps(r))
-        print(f"| {case} | {len(runs)} | {units_of(big)} | {nominal_steps(big):.0f} | c = {c:.3g} s, s = {s:.2f} ({how}) | "
-              f"{hms(estimates[case]['estimate_s'])} |")
+        print(f"| {case} | {len(runs)} | {units_of(big)} | {nominal_steps(big):.0f} | c = {c:.3g} s per unit-solve, "
+              f"s = {s:.2f}, k = {k:.2f} solves/step ({how}) | {hms(estimates[case]['estimate_s'])} |")
     total = sum(e["estimate_s"] for e in estimates.values())
     print(f"| **total** | {sum(len(r) for r in plans.values())} | | | | **{hms(total)}** |")
     for case in missing:
@@ -223,7 +230,12 @@ def run_case(a, case, tier, env, out):
     with open(folder + ".log", "a") as log:
         log.write(f"\n$ {' '.join(cmd)}\n")
         log.flush()
-        p = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, text=True)
+        for line in p.stdout:  # everything to the log; the runs' progress and verdicts to the terminal too
+            log.write(line)
+            if line.startswith("== run") or "% )" in line or "%)" in line or "finished before" in line or "restarted from" in line:
+                print("   " + line.rstrip()[:160], flush=True)
+        p.wait()
     if p.returncode == 130:
         sys.exit(f"reproduce: interrupted in {case}: run the same command again to continue")
     if p.returncode == 2:

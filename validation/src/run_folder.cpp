@@ -77,6 +77,9 @@ toml::table run_summary(const scene::RunResult& r) {
                 {"structure_dofs", r.size.structure_dofs},
                 {"fluid_particles", r.size.fluid_particles},
                 {"peak_memory_mib", r.peak_memory_mib},
+                {"fluid_solves", r.fluid_solves},
+                {"ppe_iterations", r.ppe_iterations},
+                {"newton_iterations", r.newton_iterations},
                 {"failed", r.failed}};
   if (r.failed) t.insert("failure", r.failure);
   if (!r.revision.empty()) t.insert("revision", r.revision);
@@ -97,6 +100,9 @@ scene::RunResult run_summary_from(const toml::table& t) {
   r.size.structure_dofs = count("structure_dofs", r.size.structure_dofs);
   r.size.fluid_particles = count("fluid_particles", r.size.fluid_particles);
   r.peak_memory_mib = t["peak_memory_mib"].value<double>().value_or(r.peak_memory_mib);
+  r.fluid_solves = count("fluid_solves", 0);
+  r.ppe_iterations = count("ppe_iterations", 0);
+  r.newton_iterations = count("newton_iterations", 0);
   r.failed = t["failed"].value<bool>().value_or(false);
   r.failure = t["failure"].value<std::string>().value_or("");
   r.restarted_at_step = count("restarted_at_step", -1);
