@@ -119,6 +119,21 @@ foreach(sig INT KILL)
   set_tests_properties(interrupt.${sig} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
 
+# Output safety (issue #17): an output folder that cannot be created or written, or a disk without
+# room for what the run will write (its snapshots, probes and checkpoints, estimated from the
+# scene's size), stops the run with exit 2 before anything is written.
+add_test(NAME input_error.output_not_writable
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:mpsfem>;run;${CMAKE_CURRENT_SOURCE_DIR}/cantilever;--tier;ci;--out;/proc/mpsfem_output_test"
+                 -DEXIT=2 "-DREGEX=/proc/mpsfem_output_test: cannot create or write the output directory" -P ${PROJECT_SOURCE_DIR}/cmake/expect_failure.cmake
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set(full_disk_out ${PROJECT_BINARY_DIR}/input_errors/output_disk_too_small)
+add_test(NAME input_error.output_disk_too_small
+         COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:mpsfem>;run;${CMAKE_CURRENT_SOURCE_DIR}/dam_break;--tier;ci;--set;time.output_interval=1e-9;--out;${full_disk_out}"
+                 -DEXIT=2 "-DREGEX=the run needs about [0-9.e+]+ GB .results and checkpoints., the disk has" -DNOT_EXISTS=${full_disk_out}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/expect_failure.cmake
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(input_error.output_not_writable input_error.output_disk_too_small PROPERTIES LABELS unit)
+
 # Checkpoint and restart (issue #17): a run stopped at N steps, interrupted (SIGTERM) or killed
 # (SIGKILL) after an interval checkpoint, and continued with --restart, writes the same probes.csv
 # and results.h5 as the run of 2N steps, bit for bit; then the refusals (other parameters, case,

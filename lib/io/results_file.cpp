@@ -7,9 +7,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace mpsfem::io {
@@ -22,6 +24,36 @@ fs::path beside(const fs::path& h5, const fs::path& p) {
   return h5.parent_path() / p;
 }
 }  // namespace
+
+void prepare_output_directory(const fs::path& dir, std::uintmax_t bytes_needed) {
+  // Checked on the nearest folder that exists, so that a refused run creates nothing.
+  std::error_code ec;
+  fs::path existing = fs::absolute(dir, ec);
+  while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.parent_path()) existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw InputError(dir.string(), "", "cannot create the output directory: '" + existing.string() + "' is not a directory");
+  // access() says yes to root on any directory; a file created and removed again says what a run can do
+  const fs::path probe = existing / (".mpsfem_write_test_" + std::to_string(::getpid()));
+  std::FILE* f = ::access(existing.c_str(), W_OK) == 0 ? std::fopen(probe.c_str(), "w") : nullptr;
+  if (!f) throw InputError(dir.string(), "", "cannot create or write the output directory: '" + existing.string() + "' is not writable");
+  std::fclose(f);
+  fs::remove(probe, ec);
+  const auto space = fs::space(existing, ec);
+  if (!ec && bytes_needed > 0 && space.available < bytes_needed) {
+    auto gb = [](std::uintmax_t b) {
+      std::ostringstream os;
+      os.precision(3);
+      os << static_cast<double>(b) / 1e9 << " GB";
+      return os.str();
+    };
+    throw InputError(dir.string(), "", "the run needs about " + gb(bytes_needed) + " (results and checkpoints), the disk has " +
+                                           gb(space.available) + " free: free space, choose another --out, or write "
+                                           "fewer snapshots (time.output_interval)");
+  }
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InputError(dir.string(), "", "cannot create the output directory: " + (ec ? ec.message() : "not a directory"));
+}
 
 ResultsFile::ResultsFile(fs::path h5_path, Options options) : path_(std::move(h5_path)) {
   Hdf5Error::silence();

@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -36,6 +37,11 @@
 namespace mpsfem::io {
 
 using Connectivity = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Creates `dir` if needed and checks, before a run writes anything, that it is a writable
+/// directory with at least `bytes_needed` available: InputError naming it (and, for the space, the
+/// estimate against what is free) otherwise.
+void prepare_output_directory(const std::filesystem::path& dir, std::uintmax_t bytes_needed = 0);
 
 class ResultsFile {
 public:

@@ -424,6 +424,24 @@ void SceneSimulation<dim>::write_checkpoint(const RunOptions& o, io::ResultsFile
 }
 
 template <int dim>
+std::uintmax_t SceneSimulation<dim>::output_bytes_estimate() const {
+  const double snapshots = 1.0 + time_.end / time_.output_interval, rows = 1.0 + time_.end / time_.probe_interval;
+  double per_snapshot = 0, per_checkpoint = 0;
+  if (fluid_) {  // positions (3) + velocity + pressure, type, surface, number density; ~1.2 kB a particle checkpointed
+    const double n = static_cast<double>(fluid_->particles().size());
+    per_snapshot += 8.0 * n * (3 + dim + 4);
+    per_checkpoint += 1200.0 * n;
+  }
+  for (const auto& s : structures_) {  // displacement, velocity, stress (6), von Mises, positions (3)
+    const double n = s.model->num_nodes();
+    per_snapshot += 8.0 * n * (2 * dim + 6 + 1 + 3);
+    per_checkpoint += 8.0 * 5 * s.model->num_dofs();
+  }
+  const double bytes = snapshots * per_snapshot + rows * 8.0 * (1 + probes_.size()) * 2 /* h5 + csv */ + 2 * per_checkpoint;
+  return static_cast<std::uintmax_t>(std::min(bytes, 1e18));
+}
+
+template <int dim>
 void SceneSimulation<dim>::declare_output(io::ResultsFile& out) const {
   std::vector<std::string> names, units;
   for (const auto& p : probes_) names.push_back(p.name), units.push_back(p.unit);
@@ -485,6 +503,7 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
                  before_restart = o.out_dir / "results.before_restart.h5";
   LoopState loop;
   loop.next_probe = time_.probe_interval, loop.next_output = time_.output_interval;
+  io::prepare_output_directory(o.out_dir, output_bytes_estimate());  // nothing written yet
   if (o.restart) {
     // Everything is checked and loaded before a file is touched.
     io::CheckpointReader ck(checkpoint);
@@ -501,7 +520,6 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
     throw InputError(checkpoint.string(), "", "the checkpoint of an unfinished run: continue it with --restart " +
                                                   o.out_dir.string() + ", or delete it (or choose another --out) to start afresh");
   }
-  fs::create_directories(o.out_dir);
   std::ofstream(o.out_dir / "parameters.toml") << "# resolved parameters (SI) of " << o.case_name << ", tier "
                                                 << o.tier << "\n" << o.parameters_toml;
   io::ResultsFile out(results);
@@ -565,7 +583,16 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
   auto checkpoint_now = [&] {
     LoopState s = loop;
     s.wall_time_s = wall_before + elapsed();
-    write_checkpoint(o, out, s);
+    try {
+      write_checkpoint(o, out, s);
+    } catch (const std::runtime_error& e) {
+      // A full or failing disk must not end hours of work: the run goes on, the previous
+      // checkpoint (if any) stays the one a restart would use.
+      std::error_code ec;
+      fs::remove(o.out_dir / "checkpoint.h5.tmp", ec);
+      std::cerr << "\nwarning: checkpoint at step " << s.step << " not written (" << e.what()
+                << "); the run continues\n";
+    }
     last_checkpoint = std::chrono::steady_clock::now();
   };
   try {

@@ -75,6 +75,9 @@ private:
   void archive(StateArchive& a, LoopState& loop);
   void write_checkpoint(const RunOptions& o, io::ResultsFile& out, LoopState loop);
   void declare_output(io::ResultsFile& out) const;
+  /// What the run will write: its snapshots, probe rows, and two checkpoints (the one being
+  /// written beside the last), in bytes; checked against the disk's free space before it starts.
+  std::uintmax_t output_bytes_estimate() const;
   void write_snapshot(io::ResultsFile& out, double t) const;
 
   TimeControl time_;

@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "io/results_file.hpp"
 #include "scene/simulation.hpp"
 #include "validation/src/analytical.hpp"
 #include "validation/src/curve_file.hpp"
@@ -714,7 +715,7 @@ int validate(const ValidateOptions& o) {
             << runs.front().file->resolved_toml();
 
   // 2. Run (or, with --from, take the runs loaded above).
-  fs::create_directories(o.out_dir);
+  io::prepare_output_directory(o.out_dir);
   const auto start = std::chrono::steady_clock::now();
   for (auto& r : runs) {
     if (from) continue;
@@ -874,7 +875,7 @@ int sweep(const SweepOptions& so) {
     for (std::size_t k = 0; k < runs.size(); ++k) folders.emplace_back(&runs[k], o.out_dir / ("variant_" + std::to_string(k)));
     check_run_folders(o, folders);
   }
-  fs::create_directories(o.out_dir);
+  io::prepare_output_directory(o.out_dir);
   std::vector<const MetricSpec*> metrics;
   for (const auto& m : plan.metrics)
     if (m.run == "base") metrics.push_back(&m);
