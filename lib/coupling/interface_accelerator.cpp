@@ -94,6 +94,10 @@ Eigen::VectorXd IqnIls::next(const Eigen::VectorXd& trial, const Eigen::VectorXd
   }
   last_residual_ = r;
   last_output_ = output;
+  // At most n columns are independent in n dimensions: the oldest beyond that go (a small system
+  // with reused columns had more columns than rows, and R = topRows(columns) read past the QR's
+  // rows; found by the sanitizer build's Eigen assertions, session 11).
+  while (columns_.size() > static_cast<std::size_t>(r.size())) columns_.pop_back();
   // QR filter (Haelterman et al. 2016, QR1): drop a column whose R diagonal is below the tolerance
   // relative to |R|_F (the oldest such column: they are newest first), and factorize again.
   while (!columns_.empty()) {
