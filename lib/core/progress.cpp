@@ -29,8 +29,9 @@ void Progress::finish(double t, long step) { print(t, step, true); }
 void Progress::print(double t, long step, bool final) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = t_end_ > 0 ? t / t_end_ : 1.0;
-  const double rate = wall > 0 ? step / wall : 0.0;
-  const double eta = frac > 0 ? wall * (1.0 - frac) / frac : 0.0;
+  const double rate = wall > 0 ? (step - step0_) / wall : 0.0;
+  const double done = t_end_ > t0_ ? (t - t0_) / (t_end_ - t0_) : 1.0;  // of this part of the run
+  const double eta = done > 0 ? wall * (1.0 - done) / done : 0.0;
   if (terminal_) {
     const int width = 30;
     const int filled = static_cast<int>(frac * width + 0.5);

@@ -563,6 +563,7 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
     out.flush();
     fs::remove(before_restart);
     result.restarted_at_step = loop.step;
+    progress.resume_from(loop.t, loop.step);
     std::cerr << "restarted from " << checkpoint.string() << ": step " << loop.step << ", t = " << loop.t << " s ("
               << rows.t.size() << " probe rows kept)\n";
   } else {
