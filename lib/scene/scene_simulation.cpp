@@ -74,6 +74,10 @@ void check_identity(const io::CheckpointReader& ck, const RunOptions& o) {
 
 }  // namespace
 
+void check_checkpoint(const std::filesystem::path& checkpoint, const RunOptions& o) {
+  check_identity(io::CheckpointReader(checkpoint), o);
+}
+
 template <int dim>
 SceneSimulation<dim>::SceneSimulation(TimeControl time, std::unique_ptr<mps::Fluid<dim>> fluid,
                                       std::vector<StructureComponent<dim>> structures,

@@ -53,6 +53,11 @@ public:
 /// simulation. The caller runs CaseFile::check_all_read() once it has read what else it needs.
 std::unique_ptr<Simulation> build(CaseFile& file);
 
+/// Whether `checkpoint` continues the run `o` describes (case, tier, resolved parameters, code
+/// revision unless o.any_revision): InputError naming it otherwise. run() checks it too; a caller
+/// with several runs (validate, sweep) checks them all before the first one starts.
+void check_checkpoint(const std::filesystem::path& checkpoint, const RunOptions& o);
+
 /// The code revision this binary was built from (git, at configure time).
 std::string code_revision();
 

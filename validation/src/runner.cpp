@@ -101,6 +101,14 @@ void check_run_folders(const ValidateOptions& o, const std::vector<std::pair<Run
       throw InputError((dir / "checkpoint.h5").string(), "",
                        "run '" + r->name + "' was interrupted here: continue with --restart (the same command, "
                        "and --out " + o.out_dir.string() + "), or delete the folder to start afresh");
+    if (o.restart && s == FolderState::unfinished) {  // a checkpoint it cannot continue stops it now, not hours in
+      scene::RunOptions ro;
+      ro.case_name = o.case_file.parent_path().filename().string();
+      ro.tier = o.tier;
+      ro.parameters_toml = r->file->resolved_toml();
+      ro.any_revision = o.any_revision;
+      scene::check_checkpoint(dir / "checkpoint.h5", ro);
+    }
     if (o.restart && s == FolderState::finished) {
       load(*r, dir);  // parameters checked now, not after hours
       const std::string& rev = r->result.revision;
