@@ -91,6 +91,23 @@ FolderState folder_state(const fs::path& dir) {
   return FolderState::fresh;
 }
 
+// How a run of this validate (or sweep) is run in `dir`: its identity (case, tier, resolved
+// parameters) is also what a checkpoint there must match.
+scene::RunOptions run_options(const Run& r, const ValidateOptions& o, const fs::path& dir) {
+  scene::RunOptions ro;
+  ro.restart = o.restart && folder_state(dir) == FolderState::unfinished;
+  ro.any_revision = o.any_revision;
+  ro.checkpoint_interval_s = o.checkpoint_interval_s;
+  ro.out_dir = dir;
+  ro.label = r.name;
+  ro.progress = o.progress;
+  ro.case_name = o.case_file.parent_path().filename().string();
+  ro.tier = o.tier;
+  ro.parameters_toml = r.file->resolved_toml();
+  ro.parameters_json = r.file->resolved_json();
+  return ro;
+}
+
 // Without --restart, a folder holding an unfinished run's checkpoint stops the command before any
 // run starts (its hours of work are not overwritten); with it, the runs that finished are taken
 // as they are. Called after every input is checked, before the first run.
@@ -102,12 +119,7 @@ void check_run_folders(const ValidateOptions& o, const std::vector<std::pair<Run
                        "run '" + r->name + "' was interrupted here: continue with --restart (the same command, "
                        "and --out " + o.out_dir.string() + "), or delete the folder to start afresh");
     if (o.restart && s == FolderState::unfinished) {  // a checkpoint it cannot continue stops it now, not hours in
-      scene::RunOptions ro;
-      ro.case_name = o.case_file.parent_path().filename().string();
-      ro.tier = o.tier;
-      ro.parameters_toml = r->file->resolved_toml();
-      ro.any_revision = o.any_revision;
-      scene::check_checkpoint(dir / "checkpoint.h5", ro);
+      scene::check_checkpoint(dir / "checkpoint.h5", run_options(*r, o, dir));
     }
     if (o.restart && s == FolderState::finished) {
       load(*r, dir);  // parameters checked now, not after hours
@@ -126,18 +138,7 @@ void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
     std::cerr << "   finished before: taken from " << dir.string() << "\n";
     return;  // loaded by check_run_folders
   }
-  scene::RunOptions ro;
-  ro.restart = o.restart && folder_state(dir) == FolderState::unfinished;
-  ro.any_revision = o.any_revision;
-  ro.checkpoint_interval_s = o.checkpoint_interval_s;
-  ro.out_dir = dir;
-  ro.label = r.name;
-  ro.progress = o.progress;
-  ro.case_name = o.case_file.parent_path().filename().string();
-  ro.tier = o.tier;
-  ro.parameters_toml = r.file->resolved_toml();
-  ro.parameters_json = r.file->resolved_json();
-  r.result = r.sim->run(ro);
+  r.result = r.sim->run(run_options(r, o, dir));
   if (r.result.interrupted) throw Interrupted(r.result.failure);
   write_run_summary(dir, r.result);
   r.failed = r.result.failed;
