@@ -304,10 +304,23 @@ void SceneSimulation<dim>::apply_frame_load(std::size_t k, double t_next) {
 
 template <int dim>
 double SceneSimulation<dim>::next_dt(double t) const {
-  double dt = time_.dt > 0 ? time_.dt : std::min(time_.dt_max, fluid_->stable_dt());
-  // Land on the end time exactly rather than overshoot it.
-  if (t + dt > time_.end - 1e-12 * time_.end) dt = time_.end - t;
-  return dt;
+  const double dt = time_.dt > 0 ? time_.dt : std::min(time_.dt_max, fluid_->stable_dt());
+  // Land on the end time exactly, without a sliver of a last step, and without a jump in dt: the
+  // last steps share what is left equally. This MPS step is sensitive to a change of dt, not only
+  // to its size: the PPE's source has the velocity divergence the last correction left, over the
+  // new dt, and the density error over dt^2. Measured on still water (dp = 10 mm, 1 ms steps): a
+  // 1e-7 s last step gave p = 0 everywhere and 9 m/s, and splitting the remaining 1.0001 ms into
+  // two halves put the bottom pressure 70 % low (SceneSimulation.EndsWithoutASliver). Within the
+  // last lookahead steps, dt = remaining / n with n = ceil(remaining / (slack dt)): one change of
+  // at most 1 / lookahead (1 %) when it starts, equal steps after it. The slack lets that step
+  // exceed the Courant-limited dt by 2 % (Courant 0.2 -> 0.204), so that a stable dt shrinking a
+  // little between steps keeps n, instead of jumping dt by 1 / n in the last few steps. A fixed dt
+  // (time.dt) is never exceeded: its run keeps its steps when the end is a multiple of it.
+  constexpr double lookahead = 100;
+  const double slack = time_.dt > 0 ? 1.0 : 1.02;
+  const double remaining = time_.end - t;
+  if (remaining >= lookahead * dt) return dt;
+  return remaining / std::max(1.0, std::ceil(remaining / (slack * dt) - 1e-9));
 }
 
 template <int dim>
