@@ -163,6 +163,15 @@ int main(int argc, char** argv) {
                      "build every run and read every reference it needs, then stop: nothing is run or written");
   std::string plan_json;
   validate->add_option("--plan-json", plan_json, "with --check: write every run's size and time span to this JSON file");
+  int jobs = 1;
+  validate->add_option("--jobs", jobs,
+                       "run this many of the runs at a time, each in its own process on threads / jobs OpenMP "
+                       "threads (the PPE's AMG solve is single-threaded: two one-thread runs beat two two-thread runs "
+                       "one after the other)")
+      ->check(CLI::PositiveNumber);
+  std::string only_run;
+  validate->add_option("--only-run", only_run, "(internal: what --jobs starts) run only this run of the validate")
+      ->group("");
   validate->add_option("--from", from,
                        "re-evaluate an earlier validate's output folder (or one run's folder, as the base run) "
                        "without running: metrics, gates, tables, figures (default --out: that folder)");
@@ -250,6 +259,11 @@ int main(int argc, char** argv) {
       vo.from_dir = from;
       vo.check_only = check_only;
       vo.plan_json = plan_json;
+      vo.jobs = jobs;
+      vo.only_run = only_run;
+      if (!only_run.empty()) continue_hint.clear();  // the --jobs validate that started it says how
+      vo.executable = fs::read_symlink("/proc/self/exe");
+      if (jobs > 1 && !from.empty()) throw InputError("--jobs", std::to_string(jobs), "--from runs nothing: drop --jobs");
       return validation::validate(vo);
     }
     validation::SweepOptions so;

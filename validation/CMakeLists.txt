@@ -22,6 +22,10 @@ if(MPSFEM_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DMPSFEM=$<TARGET_FILE:mpsfem> -DCASE=${tiny}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/from_test -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/from_test.cmake)
   set_tests_properties(validate.from PROPERTIES LABELS unit TIMEOUT 60)
+  add_test(NAME validate.jobs
+           COMMAND ${CMAKE_COMMAND} -DMPSFEM=$<TARGET_FILE:mpsfem> -DCASE=${tiny}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/jobs_test -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/jobs_test.cmake)
+  set_tests_properties(validate.jobs PROPERTIES LABELS unit TIMEOUT 60)
 
   # Bad references stop validate before any run and before anything is written (exit 2, within
   # seconds: building the tiny case's four runs takes ~0.1 s, running them ~1.5 s).

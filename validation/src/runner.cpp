@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -13,7 +14,16 @@
 
 #include <toml++/toml.h>
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/units.hpp"
 #include "io/results_file.hpp"
 #include "scene/simulation.hpp"
@@ -144,6 +154,103 @@ void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
   r.failed = r.result.failed;
   r.failure = r.result.failure;
   if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
+}
+
+// --jobs: the runs to run (with --restart: those not finished), each in its own process (`validate
+// ... --only-run NAME`: the same parameters, and with --restart the run's checkpoint continued),
+// jobs at a time, the costliest first; then every run is read back from its folder as --restart
+// reads a finished one. Ctrl-C reaches the processes directly; a SIGTERM to this one is passed
+// on, so that every running run leaves its checkpoint.
+extern "C" char** environ;
+void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  std::vector<Run*> queue;
+  for (auto& r : runs)
+    if (!(o.restart && folder_state(o.out_dir / r.name) == FolderState::finished)) queue.push_back(&r);
+  auto cost = [](const Run* r) {
+    const auto s = r->sim->size();
+    const double units = double(s.fluid_particles + s.boundary_particles + s.structure_dofs);
+    return units * r->sim->end_time() / std::max(r->sim->dt_ceiling(), 1e-12);
+  };
+  std::stable_sort(queue.begin(), queue.end(), [&](const Run* a, const Run* b) { return cost(a) > cost(b); });
+  std::cerr << "== " << queue.size() << " run(s), " << std::min<std::size_t>(o.jobs, queue.size())
+            << " at a time on " << threads << " thread(s) shared between them\n";
+
+  // A run gets the threads divided by the runs that will run beside it: the last one alone gets
+  // them all.
+  auto start = [&](const Run& r, int per_job) {
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e; ++e)
+      if (std::string(*e).rfind("OMP_NUM_THREADS=", 0) != 0) env_text.emplace_back(*e);
+    env_text.push_back("OMP_NUM_THREADS=" + std::to_string(per_job));
+    std::vector<char*> envp;
+    for (auto& e : env_text) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    std::vector<std::string> args{o.executable.string(), "validate", o.case_file.string(), "--tier", o.tier,
+                                  o.restart ? "--restart" : "--out", o.out_dir.string(), "--only-run", r.name,
+                                  "--no-plots"};
+    for (const auto& s : o.overrides) args.insert(args.end(), {"--set", s});
+    if (!o.reference_dir.empty()) args.insert(args.end(), {"--reference-dir", o.reference_dir.string()});
+    if (o.any_revision) args.push_back("--any-revision");
+    if (o.checkpoint_interval_s >= 0)
+      args.insert(args.end(), {"--checkpoint-every", std::to_string(o.checkpoint_interval_s) + " s"});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (const int e = posix_spawn(&pid, o.executable.c_str(), nullptr, nullptr, argv.data(), envp.data()); e != 0)
+      throw std::runtime_error("--jobs: cannot start " + o.executable.string() + ": " + std::strerror(e));
+    return pid;
+  };
+
+  std::map<pid_t, const Run*> running;
+  std::vector<std::string> broken, interrupted;  // runs whose process did not end as a run ends
+  std::size_t next = 0;
+  bool stopping = false;
+  while (next < queue.size() || !running.empty()) {
+    while (!stopping && next < queue.size() && running.size() < static_cast<std::size_t>(o.jobs)) {
+      const std::size_t beside = std::min<std::size_t>(o.jobs, running.size() + (queue.size() - next));
+      const int per_job = std::max(1, threads / static_cast<int>(beside));
+      const Run* r = queue[next++];
+      std::cerr << "== run " << r->name << ": started on " << per_job << " thread(s)\n";
+      running[start(*r, per_job)] = r;
+    }
+    if (!stopping && interrupt_requested()) {
+      stopping = true;
+      for (const auto& [pid, r] : running) kill(pid, SIGTERM);
+    }
+    int status = 0;
+    const pid_t done = waitpid(-1, &status, WNOHANG);
+    if (done <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    const auto it = running.find(done);
+    if (it == running.end()) continue;
+    const std::string name = it->second->name;
+    running.erase(it);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code == 130 || code == 128 + SIGINT || code == 128 + SIGTERM) interrupted.push_back(name);
+    else if (code != 0 && code != 1) broken.push_back("'" + name + "' (exit " + std::to_string(code) + ")");
+  }
+  if (!interrupted.empty() || stopping) {
+    std::string list;
+    for (const auto& n : interrupted) list += (list.empty() ? "" : ", ") + n;
+    throw Interrupted("runs " + (list.empty() ? std::string("(none running)") : list) +
+                      " interrupted; each left its checkpoint in " + o.out_dir.string() + "/<run>");
+  }
+  if (!broken.empty()) {
+    std::string list;
+    for (const auto& b : broken) list += (list.empty() ? "" : ", ") + b;
+    throw std::runtime_error("--jobs: the process of run " + list + " ended without finishing its run (its message is above)");
+  }
+  for (auto& r : runs) {
+    load(r, o.out_dir / r.name);
+    if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
+  }
 }
 
 std::string fmt(double v) {
@@ -715,23 +822,34 @@ int validate(const ValidateOptions& o) {
     return 0;
   }
 
+  const bool child = !o.only_run.empty();  // one run of a --jobs validate
+  if (child && std::none_of(runs.begin(), runs.end(), [&](const Run& r) { return r.name == o.only_run; }))
+    throw InputError(o.case_file.string(), "--only-run", "no run named '" + o.only_run + "' in this validate");
   if (!from) {
     std::vector<std::pair<Run*, fs::path>> folders;
-    for (auto& r : runs) folders.emplace_back(&r, o.out_dir / r.name);
+    for (auto& r : runs)
+      if (!child || r.name == o.only_run) folders.emplace_back(&r, o.out_dir / r.name);
     check_run_folders(o, folders);
   }
-  std::cerr << "resolved parameters of the base run (SI; also in <out>/base/parameters.toml):\n"
-            << runs.front().file->resolved_toml();
+  if (!child)
+    std::cerr << "resolved parameters of the base run (SI; also in <out>/base/parameters.toml):\n"
+              << runs.front().file->resolved_toml();
 
-  // 2. Run (or, with --from, take the runs loaded above).
+  // 2. Run (or, with --from, take the runs loaded above): here one after another, or with --jobs
+  // several at a time, each in its own process.
   io::prepare_output_directory(o.out_dir);
   const auto start = std::chrono::steady_clock::now();
-  for (auto& r : runs) {
-    if (from) continue;
-    std::cerr << "== run " << r.name << ": ";
-    for (const auto& s : r.sim->active_stages()) std::cerr << s << "; ";
-    std::cerr << "\n";
-    execute(r, o, o.out_dir / r.name);
+  if (!from && !child && o.jobs > 1) {
+    run_as_processes(runs, o);
+  } else {
+    for (auto& r : runs) {
+      if (from || (child && r.name != o.only_run)) continue;
+      std::cerr << "== run " << r.name << ": ";
+      for (const auto& s : r.sim->active_stages()) std::cerr << s << "; ";
+      std::cerr << "\n";
+      execute(r, o, o.out_dir / r.name);
+      if (child) return r.failed ? 1 : 0;
+    }
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (from) {  // the cost of the runs re-evaluated, where known

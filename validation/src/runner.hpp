@@ -30,6 +30,14 @@ struct ValidateOptions {
   bool restart = false;
   bool any_revision = false;          // with restart: checkpoints of another code revision too
   double checkpoint_interval_s = -1;  // < 0: the case's time.checkpoint_wall_interval
+  /// --jobs: run this many of the runs at a time, each in its own process (`executable validate
+  /// ... --only-run NAME`) on threads / jobs OpenMP threads. Pays where a run cannot use every
+  /// core: the PPE's AMG solve is single-threaded (README "Coupled runs").
+  int jobs = 1;
+  std::filesystem::path executable;  // this program (for the --jobs processes)
+  /// --only-run (internal, what --jobs starts): run only this run of the validate into its folder
+  /// (continuing its checkpoint there), write its summary, and stop: no metrics, gates or plots.
+  std::string only_run;
 };
 
 /// 0 when every gate passes, 1 when one fails. Bad input throws InputError before anything is
