@@ -166,6 +166,8 @@ def main():
     ap.add_argument("--calibrate-tier", default="", help="run this tier first for cases never measured here (e.g. ci)")
     ap.add_argument("--any-revision", action="store_true", help="take finished runs and checkpoints of another revision")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="each case's runs this many at a time (validate --jobs; the estimates assume one at a time)")
     a = ap.parse_args()
     if not a.reference_dir:
         sys.exit("reproduce: no reference directory: pass --reference-dir or set MPSFEM_REFERENCE_DIR")
@@ -227,6 +229,8 @@ def run_case(a, case, tier, env, out):
         cmd.append("--any-revision")
     if a.no_plots:
         cmd.append("--no-plots")
+    if a.jobs > 1:
+        cmd += ["--jobs", str(a.jobs)]
     with open(folder + ".log", "a") as log:
         log.write(f"\n$ {' '.join(cmd)}\n")
         log.flush()

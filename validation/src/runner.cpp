@@ -51,6 +51,7 @@ struct Run {
   std::string failure;
   bool summary_known = true;  // --from without run.toml: steps, sizes, cost unknown
   std::string unavailable;    // --from: why the run's data is missing (its metrics are then not passed)
+  std::string twin;           // an earlier run of the same resolved parameters: not run, its results taken
   RunStatus status() const { return {name, failed, failure, result.simulated_time_s, result.steps, unavailable}; }
 };
 
@@ -168,8 +169,12 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
   threads = omp_get_max_threads();
 #endif
   std::vector<Run*> queue;
-  for (auto& r : runs)
-    if (!(o.restart && folder_state(o.out_dir / r.name) == FolderState::finished)) queue.push_back(&r);
+  for (auto& r : runs) {
+    if (!r.twin.empty())
+      std::cerr << "== run " << r.name << ": the resolved parameters of run '" << r.twin << "': its results\n";
+    else if (!(o.restart && folder_state(o.out_dir / r.name) == FolderState::finished))
+      queue.push_back(&r);
+  }
   auto cost = [](const Run* r) {
     const auto s = r->sim->size();
     const double units = double(s.fluid_particles + s.boundary_particles + s.structure_dofs);
@@ -248,8 +253,34 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     throw std::runtime_error("--jobs: the process of run " + list + " ended without finishing its run (its message is above)");
   }
   for (auto& r : runs) {
+    if (!r.twin.empty()) continue;
     load(r, o.out_dir / r.name);
     if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
+  }
+}
+
+// Runs whose resolved parameters are an earlier run's (a convergence study's finest level that is
+// the base run) are run once: the later ones are marked here and take the earlier one's results.
+// (Outside [validation], which only the base run reads.)
+void find_twins(std::vector<Run>& runs) {
+  std::vector<toml::table> resolved;
+  for (const auto& r : runs) resolved.push_back(toml::parse(r.file->resolved_toml()));
+  for (std::size_t k = 1; k < runs.size(); ++k)
+    for (std::size_t j = 0; j < k; ++j)
+      if (runs[j].twin.empty() && differing_keys(resolved[j], resolved[k], "validation").empty()) {
+        runs[k].twin = runs[j].name;
+        break;
+      }
+}
+void take_twins(std::vector<Run>& runs) {
+  for (auto& r : runs) {
+    if (r.twin.empty()) continue;
+    const auto& t = *std::find_if(runs.begin(), runs.end(), [&](const Run& x) { return x.name == r.twin; });
+    r.result = t.result;
+    r.failed = t.failed;
+    r.failure = t.failure;
+    r.summary_known = t.summary_known;
+    r.unavailable = t.unavailable;
   }
 }
 
@@ -325,6 +356,7 @@ void load_all(std::vector<Run>& runs, const fs::path& dir) {
   // A single run's folder (a sweep variant, an `mpsfem run` output) is the base run.
   const bool single = fs::exists(dir / "probes.csv");
   for (auto& r : runs) {
+    if (!r.twin.empty()) continue;  // take_twins
     if (single && r.name != "base") {
       r.unavailable = "run folder not found: " + dir.string() + " holds a single run, taken as the base run";
       r.summary_known = false;
@@ -797,6 +829,7 @@ int validate(const ValidateOptions& o) {
                              "convergence_reference", key + " = " + c.finest_label + " (finest)", nullptr));
   }
   for (const auto& v : plan.variants) runs.push_back(prepare(o, v.overrides, v.name, v.name, v.name, nullptr));
+  find_twins(runs);
   check_probe_names(plan, runs.front(), o.case_file);
   References refs(plan, o);
   refs.check(used_references(plan, false, true));
@@ -817,8 +850,12 @@ int validate(const ValidateOptions& o) {
                                                 {"tier", o.tier}, {"runs", list}}));
   }
   if (o.check_only) {
+    std::string twins;
+    for (const auto& r : runs)
+      if (!r.twin.empty()) twins += (twins.empty() ? "" : ", ") + r.name + " = " + r.twin;
     std::cout << o.case_file.string() << " (tier " << o.tier << "): " << runs.size()
-              << " run(s) built and every reference they need read: inputs OK\n";
+              << " run(s) built and every reference they need read: inputs OK"
+              << (twins.empty() ? "" : " (run once, taken twice: " + twins + ")") << "\n";
     return 0;
   }
 
@@ -828,7 +865,7 @@ int validate(const ValidateOptions& o) {
   if (!from) {
     std::vector<std::pair<Run*, fs::path>> folders;
     for (auto& r : runs)
-      if (!child || r.name == o.only_run) folders.emplace_back(&r, o.out_dir / r.name);
+      if (r.twin.empty() && (!child || r.name == o.only_run)) folders.emplace_back(&r, o.out_dir / r.name);
     check_run_folders(o, folders);
   }
   if (!child)
@@ -844,6 +881,10 @@ int validate(const ValidateOptions& o) {
   } else {
     for (auto& r : runs) {
       if (from || (child && r.name != o.only_run)) continue;
+      if (!r.twin.empty()) {
+        std::cerr << "== run " << r.name << ": the resolved parameters of run '" << r.twin << "': its results\n";
+        continue;
+      }
       std::cerr << "== run " << r.name << ": ";
       for (const auto& s : r.sim->active_stages()) std::cerr << s << "; ";
       std::cerr << "\n";
@@ -852,10 +893,12 @@ int validate(const ValidateOptions& o) {
     }
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (from) {  // the cost of the runs re-evaluated, where known
+  if (from) {  // the cost of the runs re-evaluated, where known (a twin was not run)
     wall = 0.0;
-    for (const auto& r : runs) wall += r.summary_known ? r.result.wall_time_s : std::nan("");
+    for (const auto& r : runs)
+      if (r.twin.empty()) wall += r.summary_known ? r.result.wall_time_s : std::nan("");
   }
+  take_twins(runs);
 
   // 3. Metrics and gates.
   std::vector<MetricResult> results;

@@ -1,8 +1,9 @@
 # cmake -DMPSFEM=<mpsfem> -DCASE=<case dir> -DWORK=<scratch dir> -P jobs_test.cmake
-# `validate --jobs 2`: the tiny case's four runs, two at a time in their own processes, give the
-# same metrics and gates as one after another (every PASS/FAIL row of metrics.md identical: the
-# runs are the same runs; only the wall-time table may differ), and --only-run refuses a run the
-# validate does not have.
+# `validate --jobs 2`: the tiny case's runs, two at a time in their own processes, give the same
+# metrics and gates as one after another (every PASS/FAIL row of metrics.md identical: the runs are
+# the same runs; only the wall-time table may differ), and --only-run refuses a run the validate
+# does not have. Of its four runs, three are run: its convergence study's 10 mm level is the base
+# run (the same resolved parameters), which both modes run once and take twice.
 file(REMOVE_RECURSE "${WORK}")
 file(WRITE "${WORK}/refs/tiny/curve.csv" "t,y\n0,0\n0.3,0.001\n0.6,0\n")
 foreach(mode seq par)
@@ -26,9 +27,17 @@ endif()
 if(NOT "${rows_seq}" STREQUAL "${rows_par}")
   message(FATAL_ERROR "--jobs 2 changed the metrics:\none after another: ${rows_seq}\n--jobs 2: ${rows_par}")
 endif()
-if(NOT "${log_par}" MATCHES "4 run\\(s\\), 2 at a time")
-  message(FATAL_ERROR "--jobs 2 did not run the four runs two at a time:\n${log_par}")
+if(NOT "${log_par}" MATCHES "3 run\\(s\\), 2 at a time")
+  message(FATAL_ERROR "--jobs 2 did not run the three runs two at a time:\n${log_par}")
 endif()
+foreach(mode seq par)
+  if(NOT "${log_${mode}}" MATCHES "== run convergence/10 mm: the resolved parameters of run 'base': its results")
+    message(FATAL_ERROR "${mode}: convergence/10 mm (the base run's parameters) was not taken from base:\n${log_${mode}}")
+  endif()
+  if(EXISTS "${WORK}/${mode}/convergence/10 mm")
+    message(FATAL_ERROR "${mode}: convergence/10 mm was run into its own folder")
+  endif()
+endforeach()
 execute_process(COMMAND "${MPSFEM}" validate "${CASE}" --no-plots --reference-dir "${WORK}/refs"
                         --out "${WORK}/one" --only-run nosuch
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
