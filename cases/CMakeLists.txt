@@ -46,10 +46,9 @@ add_test(NAME stability.liao_2d
 set_tests_properties(stability.liao_2d PROPERTIES LABELS acceptance)
 
 # sloshing_baffle and the two verification cases of its rolling tank (issue #14), which live in
-# its folder. free_sloshing is an acceptance test; slow_roll (its spurious-speed gate fails) and the
-# case's ci tier (case 2 stops at 0.604 s: oil enters the baffle's base) are pending. In CI instead:
-# stability.sloshing_baffle, case 1's ci set-up to 1 s (`run` builds the base run only), every
-# invariant asserted every step; ~1.3 k sub-iterated steps, minutes on one core.
+# its folder. The case's ci tier (both fillings, dp = 2 mm, to 1 s; every invariant asserted every
+# step, the crutches gated) and free_sloshing are acceptance tests; slow_roll (its spurious-speed
+# gate fails) is pending.
 set(slosh ${CMAKE_CURRENT_SOURCE_DIR}/sloshing_baffle)
 foreach(entry "sloshing_baffle=${slosh}" "free_sloshing=${slosh}/verification/free_sloshing"
               "slow_roll=${slosh}/verification/slow_roll")
@@ -62,18 +61,13 @@ foreach(entry "sloshing_baffle=${slosh}" "free_sloshing=${slosh}/verification/fr
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     if(tier STREQUAL "full")
       set_tests_properties(${tier}.${name} PROPERTIES LABELS full)
-    elseif(name STREQUAL "slow_roll" OR name STREQUAL "sloshing_baffle")
+    elseif(name STREQUAL "slow_roll")
       set_tests_properties(${tier}.${name} PROPERTIES LABELS pending)
     else()
       set_tests_properties(${tier}.${name} PROPERTIES LABELS acceptance)
     endif()
   endforeach()
 endforeach()
-
-add_test(NAME stability.sloshing_baffle
-         COMMAND mpsfem run ${slosh} --tier ci --out ${PROJECT_BINARY_DIR}/stability/sloshing_baffle
-         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(stability.sloshing_baffle PROPERTIES LABELS acceptance)
 
 # Bad input: exit code 2, a message naming file, key and problem, and no output directory.
 function(mpsfem_input_error_test name regex)
