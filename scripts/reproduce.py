@@ -69,8 +69,8 @@ def plan_case(mpsfem, case, tier, env, work):
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if p.returncode != 0:
         sys.exit(f"reproduce: {case}: the plan failed (exit {p.returncode}):\n{p.stderr.strip()}")
-    with open(path) as f:
-        return json.load(f)["runs"]
+    with open(path) as f:  # a twin is not run (validate takes an earlier run's results for it)
+        return [r for r in json.load(f)["runs"] if "twin" not in r]
 
 
 def measured_runs(out_dir, case):
@@ -82,7 +82,7 @@ def measured_runs(out_dir, case):
         if not os.path.isfile(plan_file):
             continue
         with open(plan_file) as f:
-            plan = {r["name"]: r for r in json.load(f)["runs"]}
+            plan = {r["name"]: r for r in json.load(f)["runs"] if "twin" not in r}
         for name, run in plan.items():
             summary = os.path.join(folder, name, "run.toml")
             if not os.path.isfile(summary) or os.path.exists(os.path.join(folder, name, "checkpoint.h5")):

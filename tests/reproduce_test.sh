@@ -22,7 +22,8 @@ done
 [ -s "$out/cantilever_front.png" ] || fail "no accuracy-cost front figure"
 "$python" scripts/reproduce.py --tier ci --cases cantilever --mpsfem "$mpsfem" --out "$out" > "$out.second.log" 2>&1 \
   || { tail -20 "$out.second.log"; fail "second reproduce failed"; }
+# the ci tier's 6 runs are 5: its 5 mm convergence level is the base run (validate runs it once)
 runs=$(grep -c "finished before" "$out/cantilever-ci.log")
-[ "$runs" -eq 6 ] || fail "the second reproduce ran again instead of taking the 6 finished runs ($runs taken)"
-grep -q "6 measured run(s) of this case on this machine" "$out.second.log" || fail "the second estimate is not calibrated on the measured runs"
-echo "ok: reproduce: report with figure, metrics and front; the second invocation took the 6 finished runs"
+[ "$runs" -eq 5 ] || fail "the second reproduce ran again instead of taking the 5 finished runs ($runs taken)"
+grep -q "5 measured run(s) of this case on this machine" "$out.second.log" || fail "the second estimate is not calibrated on the measured runs"
+echo "ok: reproduce: report with figure, metrics and front; the second invocation took the 5 finished runs"

@@ -839,6 +839,10 @@ int validate(const ValidateOptions& o) {
     toml::array list;
     for (const auto& r : runs) {
       const auto size = r.sim->size();
+      if (!r.twin.empty()) {  // not run: its results are the twin's
+        list.push_back(toml::table{{"name", r.name}, {"twin", r.twin}});
+        continue;
+      }
       list.push_back(toml::table{{"name", r.name},
                                  {"fluid_particles", size.fluid_particles},
                                  {"boundary_particles", size.boundary_particles},
