@@ -26,6 +26,10 @@ if(MPSFEM_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DMPSFEM=$<TARGET_FILE:mpsfem> -DCASE=${tiny}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/jobs_test -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/jobs_test.cmake)
   set_tests_properties(validate.jobs PROPERTIES LABELS unit TIMEOUT 60)
+  add_test(NAME validate.jobs_interrupt
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/jobs_interrupt_test.sh $<TARGET_FILE:mpsfem> ${tiny}
+                   ${CMAKE_CURRENT_BINARY_DIR}/jobs_interrupt_test)
+  set_tests_properties(validate.jobs_interrupt PROPERTIES LABELS unit TIMEOUT 120)
 
   # Bad references stop validate before any run and before anything is written (exit 2, within
   # seconds: building the tiny case's four runs takes ~0.1 s, running them ~1.5 s).

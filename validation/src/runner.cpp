@@ -215,7 +215,7 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
   std::vector<std::string> broken, interrupted;  // runs whose process did not end as a run ends
   std::size_t next = 0;
   bool stopping = false;
-  while (next < queue.size() || !running.empty()) {
+  while ((!stopping && next < queue.size()) || !running.empty()) {  // stopping: no new run starts
     while (!stopping && next < queue.size() && running.size() < static_cast<std::size_t>(o.jobs)) {
       const std::size_t beside = std::min<std::size_t>(o.jobs, running.size() + (queue.size() - next));
       const int per_job = std::max(1, threads / static_cast<int>(beside));
