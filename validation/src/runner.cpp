@@ -157,6 +157,11 @@ void execute(Run& r, const ValidateOptions& o, const fs::path& dir) {
   if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
 }
 
+// A twin is not run: say whose results it takes (both run paths, the tests read it).
+void announce_twin(const Run& r) {
+  std::cerr << "== run " << r.name << ": the resolved parameters of run '" << r.twin << "': its results\n";
+}
+
 // --jobs: the runs to run (with --restart: those not finished), each in its own process (`validate
 // ... --only-run NAME`: the same parameters, and with --restart the run's checkpoint continued),
 // jobs at a time, the costliest first; then every run is read back from its folder as --restart
@@ -171,7 +176,7 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
   std::vector<Run*> queue;
   for (auto& r : runs) {
     if (!r.twin.empty())
-      std::cerr << "== run " << r.name << ": the resolved parameters of run '" << r.twin << "': its results\n";
+      announce_twin(r);
     else if (!(o.restart && folder_state(o.out_dir / r.name) == FolderState::finished))
       queue.push_back(&r);
   }
@@ -886,7 +891,7 @@ int validate(const ValidateOptions& o) {
     for (auto& r : runs) {
       if (from || (child && r.name != o.only_run)) continue;
       if (!r.twin.empty()) {
-        std::cerr << "== run " << r.name << ": the resolved parameters of run '" << r.twin << "': its results\n";
+        announce_twin(r);
         continue;
       }
       std::cerr << "== run " << r.name << ": ";
