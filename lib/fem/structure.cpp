@@ -45,6 +45,27 @@ std::string fmt(double x) {
 }  // namespace
 
 template <int dim>
+std::string symmetry_plane_problem(const Mesh<dim>& mesh, const SymmetryPlane& plane) {
+  if (plane.component < 0 || plane.component >= dim)
+    return "component " + std::to_string(plane.component) + " does not exist in " + std::to_string(dim) + "D";
+  const auto it = mesh.facet_groups.find(plane.group);
+  if (it == mesh.facet_groups.end())
+    return mesh.node_groups.count(plane.group) ? "physical group '" + plane.group + "' has no " + std::to_string(dim - 1) +
+                                                     "D boundary facets (a symmetry plane is a face group)"
+                                               : "no physical group named '" + plane.group + "'";
+  const char axis = "xyz"[plane.component];
+  for (const auto& f : it->second) {
+    Vec<dim> lo = mesh.nodes[f.nodes.front()], hi = lo;
+    for (int n : f.nodes) lo = lo.cwiseMin(mesh.nodes[n]), hi = hi.cwiseMax(mesh.nodes[n]);
+    // A facet normal to the axis has one coordinate along it; 1e-9 of its size is round-off in gmsh's nodes.
+    if (hi[plane.component] - lo[plane.component] > 1e-9 * (hi - lo).maxCoeff())
+      return "a facet of '" + plane.group + "' is not normal to " + axis + " (its nodes span " + axis + " = " +
+             fmt(lo[plane.component]) + " .. " + fmt(hi[plane.component]) + ")";
+  }
+  return {};
+}
+
+template <int dim>
 Structure<dim>::Structure(Mesh<dim> mesh, const StVenantKirchhoff& material, const StructureOptions<dim>& options)
     : mesh_(std::move(mesh)), material_(material), options_(options) {
   if (!(material_.young > 0) || !(material_.density > 0) || !(material_.poisson > -1 && material_.poisson < 0.5))
@@ -61,6 +82,11 @@ Structure<dim>::Structure(Mesh<dim> mesh, const StVenantKirchhoff& material, con
       throw InputError(mesh_.source, "clamps", "no physical group named '" + group + "'");
     for (int node : it->second)
       for (int d = 0; d < dim; ++d) fixed_[dim * node + d] = 1;
+  }
+  for (const auto& plane : options_.symmetry_planes) {
+    if (const std::string problem = symmetry_plane_problem(mesh_, plane); !problem.empty())
+      throw InputError(mesh_.source, "symmetry_planes", problem);
+    for (int node : mesh_.node_groups.at(plane.group)) fixed_[dim * node + plane.component] = 1;
   }
   set_up_elements();
 }
@@ -722,5 +748,7 @@ Eigen::SparseMatrix<double> Structure<dim>::tangent_stiffness() const {
 
 template class Structure<2>;
 template class Structure<3>;
+template std::string symmetry_plane_problem<2>(const Mesh<2>&, const SymmetryPlane&);
+template std::string symmetry_plane_problem<3>(const Mesh<3>&, const SymmetryPlane&);
 
 }  // namespace mpsfem::fem

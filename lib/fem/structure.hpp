@@ -25,6 +25,19 @@ public:
   using NumericalError::NumericalError;
 };
 
+/// A symmetry (roller) support: the displacement component normal to a plane, `component`, held
+/// at zero on the nodes of a (dim-1)-dimensional physical group every facet of which lies in a
+/// plane X[component] = const; the other components stay free.
+struct SymmetryPlane {
+  std::string group;
+  int component = 0;  ///< 0 x, 1 y, 2 z
+};
+
+/// Why `plane` cannot be a symmetry plane of `mesh` (no such facet group, a component outside the
+/// dimension, a facet not normal to the component's axis); empty if it can.
+template <int dim>
+std::string symmetry_plane_problem(const Mesh<dim>& mesh, const SymmetryPlane& plane);
+
 template <int dim>
 struct StructureOptions {
   PlaneModel plane_model = PlaneModel::plane_strain;  ///< 2D only
@@ -47,6 +60,7 @@ struct StructureOptions {
   bool reuse_tangent = true;
   bool lumped_mass = false;  ///< false: consistent mass; true: HRZ diagonal lumping (safe for quad8/9, tri6)
   std::vector<std::string> clamps;  ///< physical groups whose nodes have every dof fixed
+  std::vector<SymmetryPlane> symmetry_planes;  ///< one dof per node fixed at zero (rollers)
   int rule_degree = 0;  ///< Gauss rule degree; 0: 2 x order (full integration)
   /// OpenMP threads for element assembly; 0: OpenMP's default. 1 by default: on the 2D benchmark
   /// meshes (<= 1e4 dofs) on 2 shared cores, 2 threads measured no faster, often slower.

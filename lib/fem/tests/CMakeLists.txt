@@ -5,6 +5,7 @@ mpsfem_add_unit_test(fem_tests
     test_patch.cpp
     test_dynamics.cpp
     test_solid3d.cpp
+    test_symmetry.cpp
     test_frame.cpp
   LIBS mpsfem_fem)
 
