@@ -489,7 +489,11 @@ StepReport Structure<dim>::step_from(double dt, const Eigen::VectorXd* start) {
       continue;
     }
     const Eigen::VectorXd af = gather_free(a), vf = gather_free(v);
-    const Eigen::VectorXd Ma = M_ * af, Cv = alpha_m * (M_ * vf) + beta_k * (K0_ * vf);
+    const Eigen::VectorXd Ma = M_ * af;
+    // Undamped: C v is not formed (two sparse products a Newton iteration; in 3D hex27 meshes the
+    // products are a visible part of a step)
+    const Eigen::VectorXd Cv = alpha_m == 0 && beta_k == 0 ? Eigen::VectorXd::Zero(af.size())
+                                                           : Eigen::VectorXd(alpha_m * (M_ * vf) + beta_k * (K0_ * vf));
     const Eigen::VectorXd R = Ma + Cv + gather_free(fint) - fext_f;  // eq. 21 at t + dt
     const double rnorm = R.norm();
     if (!std::isfinite(rnorm))
