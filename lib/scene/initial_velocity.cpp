@@ -19,7 +19,8 @@ std::function<Vec<dim>(const Vec<dim>&)> read_initial_velocity(Section p, Sectio
   const double V0 = p.quantity("V0", "1", {}, Range::any());
   const double root_x = p.quantity("root_x", "m", 0.0);
   const std::string speed = p.text("sound_speed", std::string("eq36"), {"eq36", "bulk"});
-  const int axis = static_cast<int>(p.integer("direction", 1, Range::closed(0, dim - 1)));
+  // The bending direction: the vertical axis (the last) by default, y in 2D, z in 3D.
+  const int axis = static_cast<int>(p.integer("direction", dim - 1, Range::closed(0, dim - 1)));
   auto g = structure.section("geometry_parameters");
   const double L = g.quantity("length", "m", {}, Range::positive());
   const double H = g.quantity("thickness", "m", {}, Range::positive());

@@ -8,9 +8,10 @@
 namespace mpsfem::scene {
 
 /// Reads the profile's table and returns v0(X). Known profiles:
-///  - cantilever_first_mode: v_y(x) = V0 c0 f(x)/f(L), paper eq. (35), x from the root face
+///  - cantilever_first_mode: v(x) = V0 c0 f(x)/f(L), paper eq. (35), x from the root face
 ///    x = root_x, L = geometry_parameters.length, c0 by `sound_speed`: "eq36" = sqrt(E/(2(1-2nu)rho))
-///    (the paper) or "bulk" = sqrt(K/rho), K = E/(3(1-2nu)) (Gray et al. 2001).
+///    (the paper) or "bulk" = sqrt(K/rho), K = E/(3(1-2nu)) (Gray et al. 2001). Along the axis
+///    `direction` (0 x, 1 y, 2 z; default the vertical, the last: y in 2D, z in 3D).
 ///  - uniform: v0 = value (a vector).
 template <int dim>
 std::function<Vec<dim>(const Vec<dim>&)> read_initial_velocity(Section profile, Section structure);

@@ -84,6 +84,23 @@ StructureComponent<dim> read_structure(Section s, const std::string& name, const
   o.clamps = s.text_list("clamp", std::vector<std::string>{});
   for (const auto& g : o.clamps)
     if (!mesh.node_groups.count(g)) s.fail("clamp", "no physical group '" + g + "' in " + geo.string());
+  // symmetry = { y = ["sides"] }: the y displacement held at zero on the group's nodes (a roller on
+  // a plane normal to y; the other components free).
+  if (auto sym = s.optional_section("symmetry")) {
+    const std::string axes = dim == 2 ? "x, y" : "x, y, z";
+    for (const auto& key : sym->value_keys()) {
+      const auto at = std::string("xyz").substr(0, dim).find(key);
+      if (key.size() != 1 || at == std::string::npos)
+        sym->fail(key, "a symmetry plane is named by the component it holds: one of " + axes);
+      for (const auto& g : sym->text_list(key)) {
+        const fem::SymmetryPlane plane{g, static_cast<int>(at)};
+        if (const std::string problem = fem::symmetry_plane_problem(mesh, plane); !problem.empty())
+          sym->fail(key, problem + " in " + geo.string());
+        o.symmetry_planes.push_back(plane);
+      }
+    }
+    if (!sym->table_keys().empty()) sym->fail(sym->table_keys().front(), "expected a list of physical groups");
+  }
 
   c.model = std::make_unique<fem::Structure<dim>>(std::move(mesh), material, o);
   if (auto iv = s.optional_section("initial_velocity")) c.model->set_initial_velocity(read_initial_velocity<dim>(*iv, s));
