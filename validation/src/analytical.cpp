@@ -23,9 +23,11 @@ std::string text_at(const toml::table& t, const std::string& path, const std::st
 }
 
 // Thin-plate (Euler-Bernoulli, plane strain) cantilever started in its first mode, eq. (35):
-// fem::CantileverReference holds the formulas, shared with the initial condition.
+// fem::CantileverReference holds the formulas, shared with the initial condition. beam = true:
+// the Euler-Bernoulli beam instead (bending stiffness E I, not E I / (1 - nu^2): a strip whose
+// free sides let the cross-section contract), omega_beam = omega_plate sqrt(1 - nu^2).
 AnalyticalSolution thin_plate_cantilever(const std::string& s, const toml::table& r, double t_end,
-                                         const std::string& file) {
+                                         const std::string& file, bool beam = false) {
   const std::string p = "structure." + s + ".";
   fem::StVenantKirchhoff m;
   m.young = value_at(r, p + "youngs_modulus", file);
@@ -37,7 +39,8 @@ AnalyticalSolution thin_plate_cantilever(const std::string& s, const toml::table
       text_at(r, p + "initial_velocity.sound_speed", file) == "eq36" ? fem::CantileverReference::SoundSpeed::paper_eq36
                                                                      : fem::CantileverReference::SoundSpeed::gray_bulk,
       value_at(r, p + "initial_velocity.kL", file));
-  const double omega = ref.omega(), A = ref.amplitude();
+  const double omega = beam ? ref.omega() * std::sqrt(1.0 - m.poisson * m.poisson) : ref.omega();
+  const double A = ref.amplitude() * ref.omega() / omega;  // V0 c0 / omega
   AnalyticalSolution a;
   a.scalars["period"] = 2.0 * std::numbers::pi / omega;
   a.scalars["amplitude"] = A;
@@ -49,7 +52,7 @@ AnalyticalSolution thin_plate_cantilever(const std::string& s, const toml::table
     a.curve.y.push_back(A * std::sin(omega * t));
   }
   std::ostringstream os;
-  os << "y_tip = A sin(omega t), omega = " << omega << " rad/s (T = " << a.scalars["period"] << " s), A = " << A << " m";
+  os << (beam ? "beam (E I): " : "") << "y_tip = A sin(omega t), omega = " << omega << " rad/s (T = " << a.scalars["period"] << " s), A = " << A << " m";
   a.formula = os.str();
   return a;
 }
@@ -171,6 +174,7 @@ AnalyticalSolution analytical_solution(const std::string& name, const std::strin
                                        const std::string& probe,
                                        const toml::table& resolved, double t_end, const std::string& case_file) {
   if (name == "thin_plate_cantilever") return thin_plate_cantilever(target, resolved, t_end, case_file);
+  if (name == "beam_cantilever") return thin_plate_cantilever(target, resolved, t_end, case_file, true);
   if (name == "hydrostatic_pressure") return hydrostatic_pressure(target, probe, resolved, t_end, case_file);
   if (name == "gravity_wave_speed") return gravity_wave_speed(target, resolved, case_file);
   if (name == "clamped_plate_static") return clamped_plate_static(target, block, resolved, t_end, case_file);
@@ -178,7 +182,7 @@ AnalyticalSolution analytical_solution(const std::string& name, const std::strin
   if (name == "roll_period") return roll_period(resolved, case_file);
   throw InputError(case_file, "solution",
                    "unknown analytical solution '" + name +
-                       "' (known: thin_plate_cantilever, hydrostatic_pressure, gravity_wave_speed, clamped_plate_static, sloshing_first_mode, roll_period, static_structure)");
+                       "' (known: thin_plate_cantilever, beam_cantilever, hydrostatic_pressure, gravity_wave_speed, clamped_plate_static, sloshing_first_mode, roll_period, static_structure)");
 }
 
 }  // namespace mpsfem::validation

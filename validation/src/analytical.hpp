@@ -18,6 +18,8 @@ struct AnalyticalSolution {
 
 /// `name` is one of:
 ///  - thin_plate_cantilever (target: a structure): period, amplitude, y_tip(t);
+///  - beam_cantilever (target: a structure): the same for an Euler-Bernoulli beam, stiffness E I
+///    instead of E I / (1 - nu^2) (a narrow strip with free sides): omega x sqrt(1 - nu^2);
 ///  - hydrostatic_pressure (target: a fluid block): rho |g| (top - y) at the probe's point;
 ///  - gravity_wave_speed (target: a fluid block): sqrt(|g| h), h the block's height;
 ///  - clamped_plate_static (target: a structure, block: the water on it): mid-span deflection

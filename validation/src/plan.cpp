@@ -104,6 +104,9 @@ Plan Plan::read(Section v) {
         }
       } else if (r.kind == "probe") {
         r.probe = s.text("probe");
+        // run = "<variant>": the same probe of another run of this validation (e.g. the 2D model
+        // a 3D one must reproduce)
+        r.run = s.text("run", std::string());
       } else {
         const std::string unit = s.text("unit", std::string("1"));
         r.value = s.quantity("value", unit);
@@ -238,6 +241,9 @@ Plan Plan::read(Section v) {
       v.section("metrics").section(m.name).fail(
           "minus_run", is_run(m.minus_run) ? "must differ from run" : "no variant named '" + m.minus_run + no_variant);
   }
+  for (const auto& r : plan.references)
+    if (!r.run.empty() && !is_run(r.run))
+      v.section("references").section(r.name).fail("run", "no variant named '" + r.run + no_variant);
   if (auto fs = v.optional_section("figures")) {
     for (const auto& name : fs->table_keys()) {
       auto s = fs->section(name);

@@ -15,6 +15,7 @@ struct ReferenceSpec {
   std::string name;
   std::string kind;       // "analytical" | "curve" | "value" | "probe"
   std::string probe;      // probe: another probe of the same run (e.g. what a force must add up to)
+  std::string run;        // probe: of this run (a variant) instead of the metric's own; empty: the same run
   std::string solution;   // analytical: solution name
   std::string target;     // analytical: the [structure.<name>] or [fluid.blocks.<name>] it is of
   std::string block;      // analytical: a fluid block it also needs (e.g. the water on a plate)

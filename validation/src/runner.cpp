@@ -377,6 +377,8 @@ void load_all(std::vector<Run>& runs, const fs::path& dir) {
 class References {
 public:
   References(const Plan& plan, const ValidateOptions& o) : plan_(plan), o_(o) {}
+  /// The runs of this validation, where a probe reference of another run looks (none: a sweep).
+  void set_runs(const std::vector<Run>* runs) { runs_ = runs; }
 
   void check(const std::set<std::string>& names) {
     for (const auto& n : names)
@@ -390,12 +392,25 @@ public:
     if (spec.kind != "analytical" && spec.kind != "probe") return load_curve_or_value(name);
     const std::string key = name + "\n" + probe + "\n" + run.name;
     if (auto it = cache_.find(key); it != cache_.end()) return it->second;
-    if (spec.kind == "probe") {  // another probe of the same run
+    if (spec.kind == "probe") {  // another probe of the same run, or a probe of another run
       Reference ref;
-      const auto it = run.result.probes.find(spec.probe);
-      if (it == run.result.probes.end()) ref.missing = "no probe named '" + spec.probe + "' in run " + run.name;
-      else ref.curve = it->second;
-      ref.description = "probe '" + spec.probe + "' of the same run" + (spec.source.empty() ? "" : " (" + spec.source + ")");
+      const Run* of = &run;
+      if (!spec.run.empty()) {
+        of = nullptr;
+        if (runs_)
+          for (const auto& r : *runs_)
+            if (r.name == spec.run) of = &r;
+      }
+      if (!of) {
+        ref.missing = "run '" + spec.run + "' is not part of this evaluation";
+      } else {
+        const auto it = of->result.probes.find(spec.probe);
+        if (of->failed) ref.missing = "run " + of->name + " failed";
+        else if (it == of->result.probes.end()) ref.missing = "no probe named '" + spec.probe + "' in run " + of->name;
+        else ref.curve = it->second;
+      }
+      ref.description = "probe '" + spec.probe + "' of " + (spec.run.empty() ? "the same run" : "run '" + spec.run + "'") +
+                        (spec.source.empty() ? "" : " (" + spec.source + ")");
       return cache_[key] = ref;
     }
     auto a = spec.solution == "static_structure"
@@ -433,6 +448,7 @@ private:
   const Plan& plan_;
   const ValidateOptions& o_;
   std::map<std::string, Reference> cache_;
+  const std::vector<Run>* runs_ = nullptr;
 };
 
 // The references the metrics evaluated on the given runs (and the figures) use.
@@ -837,6 +853,7 @@ int validate(const ValidateOptions& o) {
   find_twins(runs);
   check_probe_names(plan, runs.front(), o.case_file);
   References refs(plan, o);
+  refs.set_runs(&runs);
   refs.check(used_references(plan, false, true));
   const bool from = !o.from_dir.empty();
   if (from) load_all(runs, o.from_dir);

@@ -153,6 +153,33 @@ value = 1.0
             std::string::npos);
 }
 
+// A probe reference of another run (e.g. the 2D model a 3D one must reproduce) names a variant.
+TEST(ValidationPlan, ProbeReferenceOfAnotherRunNamesAVariant) {
+  const std::string refs = R"(
+[validation.variants.two_d]
+set = ["case.dimension=2"]
+[validation.references.other]
+kind = "probe"
+probe = "x"
+run = "two_d"
+[validation.metrics.p]
+kind = "period_rel_error"
+probe = "x"
+reference = "other"
+why = "t"
+)";
+  const auto plan = plan_of(refs);
+  EXPECT_EQ(plan.reference("other")->run, "two_d");
+  EXPECT_EQ(plan_of(R"(
+[validation.references.same]
+kind = "probe"
+probe = "y"
+)").reference("same")->run, "");
+  std::string bad = refs;
+  bad.replace(bad.find("run = \"two_d\""), 13, "run = \"three\"");
+  EXPECT_NE(input_error([&] { plan_of(bad); }).find("references.other.run': no variant named 'three'"), std::string::npos);
+}
+
 TEST(ValidationRunFolder, ProbesCsvRoundTrip) {
   const auto p = write("probes.csv", "time,a,b\n0,1,2\n0.5,3,nan\n");
   const auto probes = read_probes_csv(p);
