@@ -1,7 +1,7 @@
 # Each case is data read by the one executable. Its `ci` tier is an acceptance test (label
 # "acceptance", run by CI); its `full` tier, the paper's resolution, is labelled "full" and runs
 # only on purpose:  ctest -L full   (expected cost: README.md).
-set(MPSFEM_ACCEPTANCE_CASES cantilever still_water hydrostatic_plate antoci_gate)
+set(MPSFEM_ACCEPTANCE_CASES cantilever cantilever_3d still_water hydrostatic_plate antoci_gate)
 # Tiers whose gates do not pass yet (README "Cases"): tests labelled "pending", run on purpose
 # with  ctest -L pending  and kept out of CI until they pass.
 set(MPSFEM_PENDING_CASES dam_break liao_2d)
@@ -98,6 +98,13 @@ mpsfem_input_error_test(check_unknown_structure "key 'checks.no_fluid_in_gate.st
 mpsfem_input_error_test(wall_function_without_viscosity "key 'fluid.wall_function': needs kinematic_viscosity > 0"
                         run ${CMAKE_CURRENT_SOURCE_DIR}/dam_break --set fluid.wall_function=true --set "fluid.kinematic_viscosity=0 m^2/s")
 mpsfem_input_error_test(missing_case "case file not found" run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_case)
+set(cant3d ${CMAKE_CURRENT_SOURCE_DIR}/cantilever_3d)
+mpsfem_input_error_test(symmetry_unknown_group "key 'structure.plate.symmetry.y': no physical group named 'nope'"
+                        run ${cant3d} --set structure.plate.symmetry.y=[\"nope\"])
+mpsfem_input_error_test(symmetry_unknown_component "key 'structure.plate.symmetry.w': a symmetry plane is named by the component it holds: one of x, y, z"
+                        run ${cant3d} --set structure.plate.symmetry.w=[\"sides\"])
+mpsfem_input_error_test(symmetry_not_a_plane "key 'structure.plate.symmetry.x': a facet of 'sides' is not normal to x"
+                        run ${cant3d} --set structure.plate.symmetry.x=[\"sides\"])
 mpsfem_input_error_test(metric_unknown_probe "key 'validation.metrics.rmse_tip_deflection.probe': no probe named 'nope'"
                         validate ${cant} --check --set validation.metrics.rmse_tip_deflection.probe=\"nope\")
 mpsfem_input_error_test(frame_unknown_kind "key 'frame.kind': .*sine" run ${slosh} --set frame.kind=\"spin\")
