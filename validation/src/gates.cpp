@@ -56,7 +56,11 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
   } else if (m.kind == "peak_rel_error") {
     set_relative(peak(d), reference_scalar("peak", finite(peak(ref.curve))));
   } else if (m.kind == "tail_mean_rel_error") {
-    set_relative(tail_mean(d, m.tail_fraction), reference_scalar("steady_value"));
+    // against a steady value, or a reference curve's own tail mean over the same fraction (e.g. a
+    // probe of another run of the validation: a 3D model against the 2D one)
+    set_relative(tail_mean(d, m.tail_fraction),
+                 reference_scalar("steady_value", ref.curve.empty() ? std::nullopt
+                                                                    : finite(tail_mean(ref.curve, m.tail_fraction))));
   } else if (m.kind == "tail_mean") {
     res.value = tail_mean(d, m.tail_fraction);
   } else if (m.kind == "tail_std") {

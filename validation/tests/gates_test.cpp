@@ -57,6 +57,19 @@ TEST(ValidationGates, RangeIsInclusiveAndAMetricWithoutGateIsReported) {
   EXPECT_TRUE(evaluate(spec("max"), &hat, {}, {}).pass);  // reported, not gated
 }
 
+TEST(ValidationGates, TailMeanRelErrorAgainstACurveTakesTheCurvesTailMean) {
+  // the last fifth of the run (t = 4): the probe 1, the curve 1.1, so |1 / 1.1 - 1| = 9.1 %
+  const TimeSeries d{{0, 1, 2, 3, 4}, {1, 1, 1, 1, 1}}, r{{0, 1, 2, 3, 4}, {0.0, 0.0, 0.0, 1.1, 1.1}};
+  auto m = spec("tail_mean_rel_error", 0.1 + 1e-12);
+  m.tail_fraction = 0.2;
+  const auto res = evaluate(m, &d, curve(r), {});
+  EXPECT_TRUE(res.missing.empty()) << res.missing;
+  EXPECT_NEAR(res.value, 1.0 - 1.0 / 1.1, 1e-12);
+  EXPECT_TRUE(res.pass);
+  m.limit = 0.05;
+  EXPECT_FALSE(evaluate(m, &d, curve(r), {}).pass);
+}
+
 TEST(ValidationGates, NotFiniteValueIsNotPassed) {
   TimeSeries s{{0, 1, 2, 3}, {1, 1, std::nan(""), 1}};
   auto m = spec("tail_mean", 10.0);
