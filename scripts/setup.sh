@@ -6,7 +6,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MPSFEM_BUILD_DIR:-$ROOT/build/release}"
 
 PACKAGES=(build-essential cmake git libeigen3-dev libsuitesparse-dev libhdf5-dev libgmsh-dev libhypre-dev
-          libtomlplusplus-dev libcli11-dev libgtest-dev python3-numpy python3-matplotlib python3-h5py)
+          libtomlplusplus-dev libcli11-dev libgtest-dev python3-numpy python3-matplotlib python3-h5py
+          paraview python3-paraview)  # pvpython: the io test that opens results.xdmf in ParaView (~1 min to install)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
