@@ -15,6 +15,7 @@ add_library(mpsfem_scene STATIC
   fluid_component.cpp
   coupling_component.cpp
   structure_outline.cpp
+  structure_surface.cpp
   fluid_inside_structure_check.cpp
   underpass_check.cpp
   scene_checks.cpp)

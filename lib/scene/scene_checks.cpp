@@ -23,13 +23,9 @@ std::vector<SceneCheck> read_checks(std::optional<Section> checks, const std::ve
     if (!s) c.fail("structure", "no structure named '" + sname + "'");
     const double dp = fluid->parameters().dp;
     if (kind == "fluid_inside_structure") {
-      if constexpr (dim != 2) {
-        c.fail("kind", "fluid_inside_structure is implemented for 2D structures only");
-      } else {
-        const double tolerance = dp * c.quantity("tolerance", "1", 0.25, Range::non_negative());
-        auto check = std::make_shared<FluidInsideStructureCheck>(*s, sname, tolerance);
-        out.push_back({name, [check, fluid] { return check->violation(fluid->positions(), fluid->types()); }});
-      }
+      const double tolerance = dp * c.quantity("tolerance", "1", 0.25, Range::non_negative());
+      auto check = std::make_shared<FluidInsideStructureCheck<dim>>(*s, sname, tolerance);
+      out.push_back({name, [check, fluid] { return check->violation(fluid->positions(), fluid->types()); }});
     } else {
       const double floor = c.quantity("floor", "m", 0.0);
       const double opening_gap = dp * c.quantity("opening_gap", "1", 1.0, Range::positive());

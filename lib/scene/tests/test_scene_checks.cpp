@@ -4,6 +4,7 @@
 
 #include "scene/fluid_inside_structure_check.hpp"
 #include "scene/structure_outline.hpp"
+#include "scene/structure_surface.hpp"
 #include "scene/underpass_check.hpp"
 
 using namespace mpsfem;
@@ -30,6 +31,18 @@ void translate(fem::Structure<2>& s, const Vec<2>& d) {
   s.set_displacement(u);
 }
 
+// The same block in 3D, `depth` deep in y: hex27 (recombined) or tet10 (simplex), 2 x 4 x 8 elements for hexes.
+fem::Structure<3> block3d(bool hexahedra) {
+  fem::MeshOptions mo;
+  mo.element_size = lc;
+  mo.order = 2;
+  mo.recombine = hexahedra;
+  mo.parameters["Parameters/width"] = width;
+  mo.parameters["Parameters/depth"] = 0.02;
+  mo.parameters["Parameters/height"] = height;
+  return fem::Structure<3>(fem::mesh_from_geo<3>("lib/scene/tests/data/block3d.geo", mo), fem::StVenantKirchhoff{1e7, 0.4, 1100.0});
+}
+
 }  // namespace
 
 TEST(StructureOutline, KeepsOnlyTheOuterSegmentsAndMeasuresDepth) {
@@ -47,7 +60,7 @@ TEST(StructureOutline, KeepsOnlyTheOuterSegmentsAndMeasuresDepth) {
 
 TEST(FluidInsideStructureCheck, FiresOnAFluidParticleInsideOnly) {
   const auto s = block();
-  FluidInsideStructureCheck check(s, "block", 0.25e-3);
+  FluidInsideStructureCheck<2> check(s, "block", 0.25e-3);
   std::vector<Vec<2>> x = {{-0.0005, 0.02}, {0.004, 0.02}, {0.0001, 0.03}};
   std::vector<Type> t = {Type::fluid, Type::wall, Type::fluid};  // a wall particle inside is fine;
   EXPECT_FALSE(check.violation(x, t).has_value());               // 0.1 mm deep is within tolerance
@@ -61,12 +74,56 @@ TEST(FluidInsideStructureCheck, FiresOnAFluidParticleInsideOnly) {
 
 TEST(FluidInsideStructureCheck, FollowsTheDeformedConfiguration) {
   auto s = block();
-  FluidInsideStructureCheck check(s, "block", 0.25e-3);
+  FluidInsideStructureCheck<2> check(s, "block", 0.25e-3);
   translate(s, {0.02, 0.0});
   // Inside the reference block but outside the moved one: silent; the reverse: fires. A check on
   // the reference configuration would get both wrong.
   EXPECT_FALSE(check.violation({{0.005, 0.02}}, {Type::fluid}).has_value());
   EXPECT_TRUE(check.violation({{0.025, 0.02}}, {Type::fluid}).has_value());
+}
+
+TEST(StructureSurface, KeepsOnlyTheOuterFacesAndMeasuresDepth) {
+  for (const bool hex : {true, false}) {
+    SCOPED_TRACE(hex ? "hex27" : "tet10");
+    const auto s = block3d(hex);
+    StructureSurface surface(s);
+    // hex27: 2 x 4 x 8 elements, outer faces 2 (2 x 4 + 2 x 8 + 4 x 8) = 112, 8 triangles each; the
+    // interior faces are shared and dropped
+    if (hex) {
+      EXPECT_EQ(surface.face_count(), 112u);
+      EXPECT_EQ(surface.triangle_count(), 896u);
+    }
+    ASSERT_TRUE(surface.depth_inside({0.004, 0.01, 0.02}).has_value());
+    EXPECT_NEAR(*surface.depth_inside({0.004, 0.01, 0.02}), 0.004, 1e-12);    // nearest: the face x = 0
+    EXPECT_NEAR(*surface.depth_inside({0.005, 0.012, 0.039}), 0.001, 1e-12);  // the top
+    EXPECT_NEAR(*surface.depth_inside({0.005, 0.0195, 0.02}), 0.0005, 1e-12); // the face y = depth
+    EXPECT_FALSE(surface.depth_inside({-0.001, 0.01, 0.02}).has_value());
+    EXPECT_FALSE(surface.depth_inside({0.005, 0.01, 0.041}).has_value());
+    EXPECT_FALSE(surface.depth_inside({0.005, 0.0201, 0.02}).has_value());
+    // a grid of points strictly inside and outside, away from the faces: the even-odd rule holds everywhere
+    int wrong = 0;
+    for (double x = -0.0013; x < 0.012; x += 0.0011)
+      for (double y = -0.0017; y < 0.022; y += 0.0013)
+        for (double z = -0.0019; z < 0.042; z += 0.0029) {
+          const bool in = x > 0 && x < width && y > 0 && y < 0.02 && z > 0 && z < height;
+          wrong += surface.depth_inside({x, y, z}).has_value() != in;
+        }
+    EXPECT_EQ(wrong, 0);
+  }
+}
+
+TEST(FluidInsideStructureCheck, FollowsTheDeformedConfigurationIn3D) {
+  auto s = block3d(true);
+  FluidInsideStructureCheck<3> check(s, "block", 0.25e-3);
+  EXPECT_TRUE(check.violation({{0.005, 0.01, 0.02}}, {Type::fluid}).has_value());
+  EXPECT_FALSE(check.violation({{0.005, 0.01, 0.02}}, {Type::wall}).has_value());
+  Eigen::VectorXd u(s.num_dofs());
+  for (int n = 0; n < s.num_nodes(); ++n) u.segment<3>(3 * n) = Vec<3>(0.0, 0.0, 0.05);
+  s.set_displacement(u);
+  EXPECT_FALSE(check.violation({{0.005, 0.01, 0.02}}, {Type::fluid}).has_value());
+  const auto v = check.violation({{0.005, 0.01, 0.07}}, {Type::fluid});
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NE(v->find("(0.005, 0.01, 0.07)"), std::string::npos) << *v;
 }
 
 TEST(UnderpassCheck, FiresWhenParticlesPassTheClosedGateAndNotAfterItOpened) {
