@@ -38,12 +38,14 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
      << (o.trial_velocity == coupling::SubiterationOptions::TrialVelocity::mean ? "(x~ - x_n)/dt" : "Newmark") << ")";
   return os.str();
 }
-// The resolved parameters as lines, without the ones that do not change the solution.
+// The resolved parameters as lines, without the ones that do not change the solution: the
+// checkpoint interval, and [validation] (read by the runner after the run: a gate, a figure or a
+// reference added or reworded while a long run is under checkpoints must not strand it).
 std::vector<std::string> physics_lines(const std::string& toml) {
   std::vector<std::string> out;
   std::istringstream in(toml);
   for (std::string line; std::getline(in, line);)
-    if (line.rfind("checkpoint_wall_interval", 0) != 0) out.push_back(line);
+    if (line.rfind("checkpoint_wall_interval", 0) != 0 && line.rfind("validation.", 0) != 0) out.push_back(line);
   return out;
 }
 
