@@ -1,11 +1,11 @@
 # Each case is data read by the one executable. Its `ci` tier is an acceptance test (label
 # "acceptance", run by CI); its `full` tier, the paper's resolution, is labelled "full" and runs
 # only on purpose:  ctest -L full   (expected cost: README.md).
-set(MPSFEM_ACCEPTANCE_CASES cantilever cantilever_3d still_water hydrostatic_plate antoci_gate)
+set(MPSFEM_ACCEPTANCE_CASES cantilever cantilever_3d still_water still_water_3d hydrostatic_plate antoci_gate)
 # Tiers whose gates do not pass yet (README "Cases"): tests labelled "pending", run on purpose
 # with  ctest -L pending  and kept out of CI until they pass.
-set(MPSFEM_PENDING_CASES dam_break liao_2d still_water_3d)
-set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break ci.liao_2d full.liao_2d ci.still_water_3d full.still_water_3d)
+set(MPSFEM_PENDING_CASES dam_break liao_2d)
+set(MPSFEM_PENDING_TIERS ci.dam_break full.dam_break ci.liao_2d full.liao_2d)
 
 foreach(case ${MPSFEM_ACCEPTANCE_CASES} ${MPSFEM_PENDING_CASES})
   foreach(tier ci full)
@@ -27,7 +27,7 @@ endforeach()
 # end (every [checks] invariant holding, the PPE converging, no NaN, no particle leaving the domain
 # or entering a wall): `mpsfem run` exits non-zero on any of these. In CI, beside the acceptance
 # runs. (antoci_gate's ci tier is an acceptance test: `validate` fails on the same errors.)
-foreach(case dam_break still_water_3d)
+foreach(case dam_break)
   add_test(NAME stability.${case}
            COMMAND mpsfem run ${CMAKE_CURRENT_SOURCE_DIR}/${case} --tier ci --out ${PROJECT_BINARY_DIR}/stability/${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -499,13 +499,23 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
       for (std::size_t i = 0; i < n; ++i) p_.pressure[i] = std::max(0.0, p_.pressure[i]);
     interpolate_ghost_pressure();
     const double ds_min = prm_.ds_distance * prm_.dp;
-    // gradient from the provisional positions (the neighbour lists'), then move
+    // gradient from the provisional positions (the neighbour lists'), then move; the samples it
+    // takes: the fluid and the wetted boundary, not the dry (Parameters::dry_walls_in_gradient)
+    const bool all = prm_.dry_walls_in_gradient;
+    const auto sample = [this, all](std::uint32_t j) {
+      if (all) return true;
+      switch (p_.type[j]) {
+        case ParticleType::wall: return !p_.surface[j];
+        case ParticleType::ghost: return ghost_source_[j] < 0 || !p_.surface[ghost_source_[j]];
+        default: return true;
+      }
+    };
 #pragma omp parallel for schedule(static)
     for (std::size_t i = b; i < n; ++i) {
       Vec<dim> g;
       Mat<dim> C;
-      if (prm_.consistent_gradient && gradient_correction_matrix(c, i, C))
-        g = C * gradient_difference(c, i, p_.pressure);
+      if (prm_.consistent_gradient && gradient_correction_matrix(c, i, C, sample))
+        g = C * gradient_difference(c, i, p_.pressure, sample);
       else
         g = gradient(c, i, p_.pressure, prm_.gradient);
       if (ds_min > 0) g += dynamic_stabilisation(c, i, rho, ds_min, dt);

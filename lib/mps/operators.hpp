@@ -113,11 +113,12 @@ bool gradient_correction_matrix(const OperatorContext<dim>& c, std::size_t i, Ma
 /// (gradient_correction_matrix) it is the first-order consistent gradient of
 /// Parameters::consistent_gradient; alone, the tests' reference of what the lattice does to the
 /// other two forms.
-template <int dim, class Field>
-Vec<dim> gradient_difference(const OperatorContext<dim>& c, std::size_t i, const Field& phi) {
+template <int dim, class Field, class Use = AllNeighbors>
+Vec<dim> gradient_difference(const OperatorContext<dim>& c, std::size_t i, const Field& phi, Use use = {}) {
   const std::uint32_t* nb = c.nb.neighbors(i);
   Vec<dim> g = Vec<dim>::Zero();
   for (int k = 0; k < c.nb.count_small(i); ++k) {
+    if (!use(nb[k])) continue;
     const Vec<dim> r = c.x[nb[k]] - c.x[i];
     const double r2 = r.squaredNorm();
     g += (phi[nb[k]] - phi[i]) / r2 * c.w_small(std::sqrt(r2)) * r;

@@ -114,6 +114,16 @@ template <int dim> struct Parameters {
   /// instability (Fluid docs). The consistent gradient has no such stiffness (exact for a linear
   /// pressure on any arrangement) and also gives a free-surface particle its full rho g support.
   bool consistent_gradient = true;
+  /// Whether the consistent gradient of a fluid particle samples the dry boundary particles (a wall
+  /// particle on the free surface, p = 0: the wall above the water line, and the ghosts behind it).
+  /// Default false: their p = 0 is not a sample of the pressure field (continued above the water,
+  /// hydrostatics is negative there; the PPE's p = 0 is a Dirichlet value on the surface, not a
+  /// field value off it), and counted in C_i's moment matrix they fill the surface particle's
+  /// missing upper half: C_i then no longer restores its full rho g support, and the surface row next
+  /// to a wall sinks and drifts. Measured (ci tiers, walls above the water): largest speed in still
+  /// water 1.49 -> 0.45 % of sqrt(g h) in 2D, 2.26 -> 0.78 % in the 3D box (cases/still_water_3d).
+  /// true: the behaviour before session 14 (every neighbour).
+  bool dry_walls_in_gradient = false;
   /// PPE Laplacian of a fluid particle with a free-surface neighbour within r_e,lap: the kernel
   /// weight missing from its neighbourhood (n0_lap - sum_j W_ij, walls and ghosts included) is air
   /// at p = 0 (added to the diagonal, Dirichlet) instead of the zero flux of a truncated stencil,

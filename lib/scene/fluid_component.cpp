@@ -130,6 +130,7 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
                    : mps::GradientForm::minimum_pressure;
   p.clamp_negative_pressure = f.flag("clamp_negative_pressure", p.clamp_negative_pressure);
   p.consistent_gradient = f.flag("consistent_gradient", p.consistent_gradient);
+  p.dry_walls_in_gradient = f.flag("dry_walls_in_gradient", p.dry_walls_in_gradient);
   p.ds_distance = f.quantity("ds_distance", "1", p.ds_distance, Range::closed(0.0, 2.0));
   p.ppe_air_neighbours = f.flag("ppe_air_neighbours", p.ppe_air_neighbours);
   p.wall_slip_divergence = f.flag("wall_slip_divergence", p.wall_slip_divergence);

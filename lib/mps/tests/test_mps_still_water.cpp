@@ -72,3 +72,35 @@ TEST(mps_StillWater, ThreeDimensionalTankRuns) {
   // within 10 % (transient of the first steps; 3D has no time-averaging here)
   EXPECT_NEAR(f.pressure_at(mpsfem::Vec3(0.05, 0.05, -0.005)), 981.0, 98.0);
 }
+
+namespace {
+// Largest fluid speed over 0.5-1 s of the fixture's still water (walls 0.1 m above the water).
+double largest_speed(bool dry_walls_in_gradient) {
+  auto prm = test::still_water_parameters();
+  prm.dry_walls_in_gradient = dry_walls_in_gradient;
+  Fluid<2> f(prm);
+  test::fill_still_water(f);
+  double umax = 0;
+  while (f.time() < 1.0) {
+    f.step();
+    if (f.time() > 0.5)
+      for (std::size_t i = f.boundary_count(); i < f.particles().size(); ++i)
+        umax = std::max(umax, f.velocities()[i].norm());
+  }
+  return umax;
+}
+}  // namespace
+
+TEST(mps_StillWater, DryWallsAboveTheWaterStayOutOfTheGradient) {
+  // The consistent gradient samples the water and the wetted walls only
+  // (Parameters::dry_walls_in_gradient): counted in C_i's moment matrix, the dry wall particles above
+  // the water line (p = 0) fill the missing upper half of the surface particles next to a wall,
+  // which then lose part of their rho g support and drift along the wall, more as time goes on
+  // (here 2.0x at 0.4-0.8 s, 2.9x at 0.5-1 s).
+  const double without = largest_speed(false), with = largest_speed(true);
+  std::printf("still water, largest speed 0.5-1 s: %.4f m/s with the dry walls out of the gradient, %.4f m/s with "
+              "them in\n", without, with);
+  // Measured on the still_water case (ci, dp = 10 mm, h = 0.5 m): 1.49 -> 0.45 % of sqrt(g h), 3.3x;
+  // here 0.0044 against 0.0127 m/s, 2.9x. Asked: at least 2x lower with the dry walls out.
+  EXPECT_LT(2.0 * without, with);
+}
