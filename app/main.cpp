@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
   std::string case_arg, out, tier, reference_dir, from;
   std::vector<std::string> sets, vary;
   bool no_plots = false;
+  bool stability = false;
 
   auto* run = app.add_subcommand("run", "run a case and write results.h5 / results.xdmf / probes.csv");
   run->add_option("case", case_arg, "case directory (holding case.toml) or case file")->required();
@@ -193,6 +194,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", sets, "override a value for every variant: key=value");
   sweep->add_option("--reference-dir", reference_dir, "directory of the public reference curves");
   sweep->add_flag("--no-plots", no_plots, "skip the matplotlib figures");
+  sweep->add_flag("--stability", stability, "classify every variant: stable, wrong (a gate fails) or unstable (stopped); write envelope.md/.csv/.png");
   sweep->add_option("--restart", restart_validate, "continue the interrupted sweep whose output folder is DIR");
   sweep->add_flag("--any-revision", any_revision, "with --restart: continue checkpoints written by another code revision");
   sweep->add_option("--checkpoint-every", checkpoint_every, "wall-clock time between checkpoints (see run)");
@@ -268,6 +270,7 @@ int main(int argc, char** argv) {
     }
     validation::SweepOptions so;
     so.base = vo;
+    so.stability = stability;
     for (const auto& v : vary) {
       const auto eq = v.find('=');
       if (eq == std::string::npos) throw InputError("--vary", v, "expected key=v1,v2,...");

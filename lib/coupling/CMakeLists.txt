@@ -23,5 +23,6 @@ if(MPSFEM_BUILD_TESTS)
             tests/test_coupling_motion.cpp tests/test_coupling_3d.cpp
             tests/test_coupling_interface.cpp tests/test_coupling_thin.cpp
             tests/test_interface_accelerator.cpp tests/test_coupling_restore.cpp
+            tests/test_alternation_monitor.cpp
     LIBS mpsfem_coupling)
 endif()

@@ -66,6 +66,18 @@ CouplingComponent<dim> read_coupling(Section c, const std::string& name, std::ve
     for (int d = 0; d < dim; ++d) out.moment_centre[d] = m[d];
   }
   read_subiteration(c, o, out.subiteration);
+  // The added-mass alarm of the staggered scheme (coupling/alternation_monitor.hpp): over 20 steps
+  // (ten periods of the 2 dt oscillation), half of them with a second difference above 20 % of
+  // the mean load. 20 %: twice what a sinusoid resolved by 10 steps per period reaches at 100 %
+  // amplitude (9.5 %), and below the unstable staggered hydrostatic_plate's 53-97 % (its README).
+  // Off for the sub-iterated schemes: their step converges to the interface fixed point or stops
+  // (max_subiterations), which is their stability test; and their converged force is rough at a
+  // first contact (liao_2d at the impact, 0.25 s: a few particles touching, 10 of 20 steps above
+  // 20 % of a small mean), which is not an instability. 0 switches it off.
+  const bool staggered = out.subiteration.scheme == coupling::CouplingScheme::staggered;
+  out.alternation = coupling::AlternationMonitor<dim>(
+      static_cast<int>(c.integer("alternation_window", 20, Range::closed(2, 100000))),
+      c.quantity("alternation_limit", "1", staggered ? 0.2 : 0.0, Range::non_negative()));
   out.interface = std::make_unique<coupling::FluidStructureInterface<dim>>(s, group, o);
   out.interface->attach(fluid, name);
   return out;

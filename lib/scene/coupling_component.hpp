@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/case_file.hpp"
+#include "coupling/alternation_monitor.hpp"
 #include "coupling/fluid_structure_interface.hpp"
 #include "coupling/interface_accelerator.hpp"
 #include "scene/structure_component.hpp"
@@ -24,6 +25,8 @@ struct CouplingComponent {
   double subiteration_residual = 0;            // |r| / |d - d_n| at the last step's end (staggered: 0)
   long unconverged_steps = 0;                  // steps taken at max_subiterations under accept_residual
   long halved_steps = 0;                       // failed steps taken again as two halves (step_halvings)
+  /// Stops the run when the interface force alternates step to step (coupling/alternation_monitor.hpp).
+  coupling::AlternationMonitor<dim> alternation{20, 0.2};
 };
 
 /// Reads [coupling.<name>] and attaches the interface particles to the fluid (before its first step).

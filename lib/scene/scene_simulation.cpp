@@ -627,6 +627,10 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
         start = std::chrono::steady_clock::now();
       }
       t += dt;
+      for (auto& c : couplings_)
+        if (auto what = c.alternation.add(c.audit.nodal_total))
+          throw NumericalError("coupling '" + c.name + "' at step " + std::to_string(step) + " (t = " + std::to_string(t) +
+                               " s): " + *what);
       check_invariants(step, t);
       const bool last = t >= time_.end - eps;
       if (t >= next_probe - eps || last) {

@@ -55,6 +55,42 @@ def draw_sweep(sweep):
     plt.close(fig)
 
 
+def draw_envelope(env):
+    """`mpsfem sweep --stability`: the class of every variant over the first two varied keys, one
+    panel per combination of the others (e.g. per coupling scheme); each point notes its fluid
+    solves per step (the scheme's cost)."""
+    keys, pts = env["keys"], env["points"]
+    if not pts:
+        return
+    style = {"stable": ("o", "tab:green"), "wrong": ("^", "tab:orange"), "unstable": ("x", "tab:red")}
+    x_vals = list(dict.fromkeys(p["values"][0] for p in pts))
+    y_vals = list(dict.fromkeys(p["values"][1] for p in pts)) if len(keys) > 1 else [""]
+    panels = list(dict.fromkeys(tuple(p["values"][2:]) for p in pts))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.4 * len(panels), 3.9), dpi=130, squeeze=False)
+    for ax, panel in zip(axes[0], panels):
+        for cls, (marker, colour) in style.items():
+            sel = [p for p in pts if tuple(p["values"][2:]) == panel and p["class"] == cls]
+            xs = [x_vals.index(p["values"][0]) for p in sel]
+            ys = [y_vals.index(p["values"][1]) if len(keys) > 1 else 0 for p in sel]
+            ax.scatter(xs, ys, marker=marker, color=colour, s=70, label=cls if sel else None)
+            for p, x, y in zip(sel, xs, ys):
+                ax.annotate(f"{p['solves_per_step']:.1f}", (x, y), xytext=(6, 4), textcoords="offset points", fontsize=6)
+        ax.set_xticks(range(len(x_vals)), x_vals, rotation=30, fontsize=7)
+        ax.set_yticks(range(len(y_vals)), y_vals, fontsize=7)
+        ax.set_xlabel(keys[0], fontsize=8)
+        if len(keys) > 1:
+            ax.set_ylabel(keys[1], fontsize=8)
+        ax.set_title(", ".join(f"{k.split('.')[-1]} = {v}" for k, v in zip(keys[2:], panel)) or "stability envelope", fontsize=8)
+        ax.set_xlim(-0.5, len(x_vals) - 0.5)
+        ax.set_ylim(-0.5, len(y_vals) - 0.5)
+        ax.grid(True, alpha=0.3)
+    axes[0][0].legend(fontsize=7, loc="best")
+    fig.suptitle("stability envelope (numbers: fluid solves per step)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(env["file"])
+    plt.close(fig)
+
+
 def draw_snapshots(snap):
     """[validation.snapshots.<name>]: plot_snapshots.py on the run's results.h5."""
     import os
@@ -82,6 +118,8 @@ def main(path):
         draw_snapshots(snap)
     if "sweep" in data:
         draw_sweep(data["sweep"])
+    if "envelope" in data:
+        draw_envelope(data["envelope"])
 
 
 if __name__ == "__main__":

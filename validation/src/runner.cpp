@@ -1093,7 +1093,14 @@ int sweep(const SweepOptions& so) {
   for (std::size_t i = 0; i < columns; ++i) md << "---|";
   md << "\n";
 
-  toml::array points;
+  toml::array points, envelope_points;
+  std::ostringstream env_md, env_csv;
+  if (so.stability) {
+    env_md << "| variant | class | why | steps | fluid solves per step | wall time [s] |\n|---|---|---|---|---|---|\n";
+    env_csv << "variant";
+    for (const auto& [key, values] : so.vary) env_csv << "," << key;
+    env_csv << ",class,why,steps,fluid_solves_per_step,wall_time_s\n";
+  }
   int failures = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     auto& r = runs[k];
@@ -1108,8 +1115,10 @@ int sweep(const SweepOptions& so) {
     md << "| " << r.label << " | " << r.result.size.structure_nodes << " | " << r.result.size.fluid_particles << " | "
        << r.result.steps << " | " << fmt(r.result.wall_time_s) << " |";
     toml::table pt{{"label", r.label}, {"wall_time_s", r.result.wall_time_s}};
+    std::string failing_gates;  // of a finished run (--stability)
     for (const auto* m : metrics) {
       const auto e = evaluate_one(*m, r, refs);
+      if ((m->limit || m->range) && !e.pass) failing_gates += (failing_gates.empty() ? "" : ", ") + m->name + " = " + fmt(e.value);
       csv << "," << std::setprecision(10) << e.value;
       md << " " << fmt(e.value) << " |";
       if (is_relative_error(m->kind)) {
@@ -1122,18 +1131,54 @@ int sweep(const SweepOptions& so) {
     md << "\n";
     points.push_back(pt);
     csv.flush();
+    if (so.stability) {
+      const std::string cls = r.failed ? "unstable" : failing_gates.empty() ? "stable" : "wrong";
+      std::string why = r.failed ? r.result.failure : failing_gates;
+      if (why.size() > 400) why = why.substr(0, 400) + " ...";
+      const double solves = r.result.steps > 0 ? static_cast<double>(r.result.fluid_solves) / r.result.steps : std::nan("");
+      std::string cell = why;  // a Markdown cell: no pipes, no newlines
+      for (char& ch : cell)
+        if (ch == '|' || ch == '\n') ch = ' ';
+      env_md << "| " << r.label << " | " << cls << " | " << cell << " | " << r.result.steps << " | " << fmt(solves)
+             << " | " << fmt(r.result.wall_time_s) << " |\n";
+      std::string quoted = why;
+      for (char& ch : quoted)
+        if (ch == '"' || ch == '\n') ch = '\'';
+      env_csv << "\"" << r.label << "\"";
+      toml::array values;
+      for (const auto& kv : combos[k]) {
+        env_csv << ",\"" << kv.substr(kv.find('=') + 1) << "\"";
+        values.push_back(kv.substr(kv.find('=') + 1));
+      }
+      env_csv << "," << cls << ",\"" << quoted << "\"," << r.result.steps << "," << solves << "," << r.result.wall_time_s << "\n";
+      envelope_points.push_back(toml::table{{"label", r.label}, {"values", values}, {"class", cls},
+                                            {"solves_per_step", std::isfinite(solves) ? solves : 0.0}});
+      std::cerr << "== sweep " << (k + 1) << "/" << runs.size() << ": " << r.label << ": " << cls
+                << (why.empty() ? "" : " (" + why.substr(0, 200) + ")") << "\n";
+    }
   }
   write_text(o.out_dir / "sweep.md", md.str());
   toml::array names;
   for (const auto* m : metrics) names.push_back(m->name);
-  write_text(o.out_dir / "plot_data.json",
-             to_json(toml::table{{"case", o.case_file.parent_path().filename().string()},
-                                 {"sweep", toml::table{{"points", points}, {"metrics", names},
-                                                       {"file", (o.out_dir / "sweep_cost.png").string()}}}}));
+  toml::table plot{{"case", o.case_file.parent_path().filename().string()},
+                   {"sweep", toml::table{{"points", points}, {"metrics", names},
+                                         {"file", (o.out_dir / "sweep_cost.png").string()}}}};
+  if (so.stability) {
+    write_text(o.out_dir / "envelope.md", env_md.str());
+    write_text(o.out_dir / "envelope.csv", env_csv.str());
+    toml::array keys;
+    for (const auto& [key, values] : so.vary) keys.push_back(key);
+    plot.insert("envelope", toml::table{{"keys", keys}, {"points", envelope_points},
+                                        {"file", (o.out_dir / "envelope.png").string()}});
+  }
+  write_text(o.out_dir / "plot_data.json", to_json(plot));
   run_plots(o, o.out_dir / "plot_data.json");
   std::cout << md.str() << "\nsweep table: " << (o.out_dir / "sweep.csv").string() << ", "
             << (o.out_dir / "sweep.md").string() << "\nplot: " << (o.out_dir / "sweep_cost.png").string() << "\n";
-  return failures ? 1 : 0;
+  if (so.stability)
+    std::cout << "\nstability envelope:\n" << env_md.str() << "\n" << (o.out_dir / "envelope.md").string() << ", "
+              << (o.out_dir / "envelope.csv").string() << ", " << (o.out_dir / "envelope.png").string() << "\n";
+  return failures && !so.stability ? 1 : 0;
 }
 
 }  // namespace mpsfem::validation

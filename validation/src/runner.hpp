@@ -48,10 +48,16 @@ int validate(const ValidateOptions& options);
 struct SweepOptions {
   ValidateOptions base;
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;  // key -> values (text)
+  /// --stability: a stability envelope (issue #19). Each variant is classified: unstable (the run
+  /// stopped on a numerical failure: the added-mass alarm, a health check, an invariant, a solver;
+  /// its diagnostic kept), wrong (it finished and a gate of the case fails) or stable (it finished
+  /// and every gate passes). Writes envelope.md / envelope.csv and envelope.png; an unstable
+  /// variant is then a result, not a failure of the sweep.
+  bool stability = false;
 };
 
 /// Runs the full product of the varied values; writes sweep.csv, sweep.md and error-vs-cost plots.
-/// Returns 0, or 1 when a variant failed numerically (recorded in the table).
+/// Returns 0, or 1 when a variant failed numerically (recorded in the table; not with stability).
 int sweep(const SweepOptions& options);
 
 }  // namespace mpsfem::validation

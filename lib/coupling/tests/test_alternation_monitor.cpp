@@ -1,0 +1,72 @@
+// The run-time alarm for the added-mass instability (coupling/alternation_monitor.hpp) on force
+// series whose answer is known: a period-2 oscillation above and below the limit, the clamped
+// 3-step cycle of hydrostatic_plate with CSS, a resolved oscillation, a single spike, a dry
+// interface.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "coupling/alternation_monitor.hpp"
+
+using mpsfem::Vec;
+using mpsfem::coupling::AlternationMonitor;
+
+namespace {
+/// Feeds F_n = (0, f(n)) for n = 0..steps-1; returns the first n that raised, or -1.
+template <class F>
+int first_alarm(AlternationMonitor<2>& m, F f, int steps) {
+  for (int n = 0; n < steps; ++n)
+    if (m.add(Vec<2>(0.0, f(n)))) return n;
+  return -1;
+}
+}  // namespace
+
+TEST(AlternationMonitor, RaisesAPeriodTwoOscillationAboveTheLimitAfterItsWindow) {
+  AlternationMonitor<2> m(20, 0.2);
+  // r_n = the half-amplitude, 30 % of the mean; 20 values of r need 22 forces: n = 21.
+  EXPECT_EQ(first_alarm(m, [](int n) { return -19620.0 * (1 + 0.3 * (n % 2 ? -1 : 1)); }, 100), 21);
+}
+
+TEST(AlternationMonitor, KeepsQuietBelowTheLimit) {
+  AlternationMonitor<2> m(20, 0.2);
+  EXPECT_EQ(first_alarm(m, [](int n) { return -19620.0 * (1 + 0.15 * (n % 2 ? -1 : 1)); }, 1000), -1);
+}
+
+TEST(AlternationMonitor, RaisesTheClampedThreeStepCycleOfAStaggeredRun) {
+  // hydrostatic_plate, CSS, ci: FIE 0, 1.2, 2.7, 0, 1.2, 2.2, ... (the p >= 0 clamp bounds it)
+  const std::vector<double> cycle{0.0, 1.2, 2.7, 0.0, 1.2, 2.2};
+  AlternationMonitor<2> m(20, 0.2);
+  EXPECT_EQ(first_alarm(m, [&](int n) { return -19620.0 * cycle[n % cycle.size()]; }, 100), 21);
+}
+
+TEST(AlternationMonitor, KeepsQuietForAResolvedOscillation) {
+  // 10 steps per period at 100 % of the mean: large, but resolved by the step (r <= 0.095 A).
+  AlternationMonitor<2> m(20, 0.2);
+  EXPECT_EQ(first_alarm(m, [](int n) { return 1.0 + std::sin(2 * M_PI * n / 10.0); }, 1000), -1);
+}
+
+TEST(AlternationMonitor, KeepsQuietForASingleSpike) {
+  // an impact's one-step pressure spike of 20 x the load: 3 rough steps, not half the window
+  AlternationMonitor<2> m(20, 0.2);
+  EXPECT_EQ(first_alarm(m, [](int n) { return n == 40 ? 20.0 : 1.0; }, 200), -1);
+}
+
+TEST(AlternationMonitor, KeepsQuietForADecayingRingButRaisesAGrowingOne) {
+  // 60 % half-amplitude, x0.97 per step: 26 % down over 10 steps (the rule: 20 %) -> quiet
+  AlternationMonitor<2> decaying(20, 0.2);
+  EXPECT_EQ(first_alarm(decaying, [](int n) { return 1.0 + 0.6 * std::pow(0.97, n) * (n % 2 ? -1 : 1); }, 40), -1);
+  // x1.03 per step: growing -> raised as soon as the window is full
+  AlternationMonitor<2> growing(20, 0.2);
+  EXPECT_EQ(first_alarm(growing, [](int n) { return 1.0 + 0.3 * std::pow(1.03, n) * (n % 2 ? -1 : 1); }, 40), 21);
+}
+
+TEST(AlternationMonitor, KeepsQuietForADryInterface) {
+  AlternationMonitor<2> m(20, 0.2);
+  EXPECT_EQ(first_alarm(m, [](int) { return 0.0; }, 100), -1);
+}
+
+TEST(AlternationMonitor, ALimitOfZeroSwitchesItOff) {
+  AlternationMonitor<2> m(20, 0.0);
+  EXPECT_EQ(first_alarm(m, [](int n) { return 1.0 + 0.9 * (n % 2 ? -1 : 1); }, 100), -1);
+}
