@@ -84,9 +84,10 @@ def draw_envelope(env):
         ax.set_xlim(-0.5, len(x_vals) - 0.5)
         ax.set_ylim(-0.5, len(y_vals) - 0.5)
         ax.grid(True, alpha=0.3)
-    axes[0][0].legend(fontsize=7, loc="best")
+    handles = {h.get_label(): h for ax in axes[0] for h in ax.get_legend_handles_labels()[0]}
+    fig.legend(handles.values(), handles.keys(), fontsize=7, loc="lower center", ncol=3)
     fig.suptitle("stability envelope (numbers: fluid solves per step)", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(env["file"])
     plt.close(fig)
 
