@@ -152,12 +152,14 @@ template <int dim> OperatorContext<dim> Fluid<dim>::context() const {
 // (or, FEM-driven, deforms smoothly), so nearest-ness does not change.
 template <int dim> void Fluid<dim>::map_ghosts() {
   ghost_source_.assign(boundary_count_, -1);
+  rigid_wall_.assign(boundary_count_, 0);
   for (const auto& grp : groups_) {
-    if (!grp.ghost_source.empty()) {
+    if (!grp.ghost_source.empty()) {  // a structure's interface particles
       for (std::size_t k = 0; k < grp.count; ++k)
         if (grp.ghost_source[k] >= 0) ghost_source_[grp.first + k] = static_cast<std::int32_t>(grp.first) + grp.ghost_source[k];
       continue;
     }
+    std::fill(rigid_wall_.begin() + grp.first, rigid_wall_.begin() + grp.first + grp.count, 1);
     std::vector<Vec<dim>> x(p_.position.begin() + grp.first, p_.position.begin() + grp.first + grp.count);
     NeighborSearch<dim> ns;
     const double r = 4.0 * prm_.dp;  // covers 2 ghost layers behind a corner in 3D (2 sqrt 3 dp)
@@ -500,10 +502,11 @@ template <int dim> StepReport Fluid<dim>::step(double dt) {
     interpolate_ghost_pressure();
     const double ds_min = prm_.ds_distance * prm_.dp;
     // gradient from the provisional positions (the neighbour lists'), then move; the samples it
-    // takes: the fluid and the wetted boundary, not the dry (Parameters::dry_walls_in_gradient)
+    // takes: the fluid, the structures' interface particles and the wetted rigid walls, not the
+    // dry rigid walls (Parameters::dry_walls_in_gradient)
     const bool all = prm_.dry_walls_in_gradient;
     const auto sample = [this, all](std::uint32_t j) {
-      if (all) return true;
+      if (all || p_.type[j] == ParticleType::fluid || !rigid_wall_[j]) return true;
       switch (p_.type[j]) {
         case ParticleType::wall: return !p_.surface[j];
         case ParticleType::ghost: return ghost_source_[j] < 0 || !p_.surface[ghost_source_[j]];

@@ -210,6 +210,7 @@ private:
   std::size_t boundary_count_ = 0;
   std::vector<BoundaryGroup<dim>> groups_;
   std::vector<std::int32_t> ghost_source_;  // boundary particle -> wall particle it copies (-1: none)
+  std::vector<char> rigid_wall_;            // boundary particle of a rigid wall group (no structure behind it)
   NeighborSearch<dim> nb_;
   std::vector<std::shared_ptr<PairFilter<dim>>> filters_;
   PressurePoisson<dim> ppe_;

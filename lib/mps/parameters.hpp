@@ -114,8 +114,11 @@ template <int dim> struct Parameters {
   /// instability (Fluid docs). The consistent gradient has no such stiffness (exact for a linear
   /// pressure on any arrangement) and also gives a free-surface particle its full rho g support.
   bool consistent_gradient = true;
-  /// Whether the consistent gradient of a fluid particle samples the dry boundary particles (a wall
-  /// particle on the free surface, p = 0: the wall above the water line, and the ghosts behind it).
+  /// Whether the consistent gradient of a fluid particle samples the dry boundary particles of the
+  /// rigid walls (a wall particle on the free surface, p = 0: the wall above the water line, and the
+  /// ghosts behind it). A structure's interface particles are always sampled: their surface flag
+  /// comes from neighbourhoods the thin-structure filter cuts, and does not mean dry (left out too,
+  /// they let the oil into sloshing_baffle's baffle at its base at 0.636 s, ci tier, deep filling).
   /// Default false: their p = 0 is not a sample of the pressure field (continued above the water,
   /// hydrostatics is negative there; the PPE's p = 0 is a Dirichlet value on the surface, not a
   /// field value off it), and counted in C_i's moment matrix they fill the surface particle's
