@@ -116,17 +116,19 @@ template <int dim> struct Parameters {
   bool consistent_gradient = true;
   /// Whether the consistent gradient of a fluid particle samples the dry boundary particles of the
   /// rigid walls (a wall particle on the free surface, p = 0: the wall above the water line, and the
-  /// ghosts behind it). A structure's interface particles are always sampled: their surface flag
-  /// comes from neighbourhoods the thin-structure filter cuts, and does not mean dry (left out too,
-  /// they let the oil into sloshing_baffle's baffle at its base at 0.636 s, ci tier, deep filling).
-  /// Default false: their p = 0 is not a sample of the pressure field (continued above the water,
-  /// hydrostatics is negative there; the PPE's p = 0 is a Dirichlet value on the surface, not a
-  /// field value off it), and counted in C_i's moment matrix they fill the surface particle's
+  /// ghosts behind it). false: their p = 0 is not a sample of the pressure field (continued above the
+  /// water, hydrostatics is negative there; the PPE's p = 0 is a Dirichlet value on the surface, not
+  /// a field value off it), and counted in C_i's moment matrix they fill the surface particle's
   /// missing upper half: C_i then no longer restores its full rho g support, and the surface row next
   /// to a wall sinks and drifts. Measured (ci tiers, walls above the water): largest speed in still
   /// water 1.49 -> 0.45 % of sqrt(g h) in 2D, 2.26 -> 0.78 % in the 3D box (cases/still_water_3d).
-  /// true: the behaviour before session 14 (every neighbour).
-  bool dry_walls_in_gradient = false;
+  /// A structure's interface particles are always sampled (their surface flag comes from
+  /// neighbourhoods the thin-structure filter cuts). Default true (every neighbour, the behaviour
+  /// before session 14): false is not yet safe in the coupled cases. Left out with the interface
+  /// particles too, the oil entered sloshing_baffle's baffle at 0.636 s (ci, deep filling); rigid
+  /// walls only, antoci_gate's ci run diverged at 0.389 s (15 % halved steps). The fluid-only still
+  /// water cases set it false.
+  bool dry_walls_in_gradient = true;
   /// PPE Laplacian of a fluid particle with a free-surface neighbour within r_e,lap: the kernel
   /// weight missing from its neighbourhood (n0_lap - sum_j W_ij, walls and ghosts included) is air
   /// at p = 0 (added to the diagonal, Dirichlet) instead of the zero flux of a truncated stencil,
