@@ -284,6 +284,11 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
 
 template <int dim>
 void SceneSimulation<dim>::check_invariants(long step, double t) {
+  // the staggered scheme's added-mass alarm (coupling/alternation_monitor.hpp), then the scene's checks
+  for (auto& c : couplings_)
+    if (auto what = c.alternation.add(c.audit.nodal_total))
+      throw NumericalError("coupling '" + c.name + "' at step " + std::to_string(step) + " (t = " + std::to_string(t) +
+                           " s): " + *what);
   if (checks_.empty()) return;
   auto scope = timer_.scope(stage_checks_);
   for (const auto& c : checks_) {
@@ -627,10 +632,6 @@ RunResult SceneSimulation<dim>::run(const RunOptions& o) {
         start = std::chrono::steady_clock::now();
       }
       t += dt;
-      for (auto& c : couplings_)
-        if (auto what = c.alternation.add(c.audit.nodal_total))
-          throw NumericalError("coupling '" + c.name + "' at step " + std::to_string(step) + " (t = " + std::to_string(t) +
-                               " s): " + *what);
       check_invariants(step, t);
       const bool last = t >= time_.end - eps;
       if (t >= next_probe - eps || last) {
