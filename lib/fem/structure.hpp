@@ -182,6 +182,9 @@ public:
     return true;
   }
   double strain_energy() const;   ///< integral of W(E) over the reference volume
+  /// Potential energy of the self-weight, -f_g . u (zero at the reference configuration; zero
+  /// without self-weight) [J per thickness in 2D].
+  double gravity_potential_energy() const { return -gravity_force_.dot(u_); }
   /// Boundary facets of a (dim-1)-dimensional physical group; throws InputError if absent.
   const std::vector<BoundaryFacet>& boundary_facets(const std::string& group) const;
   /// Consistent nodal forces of a uniform traction t [Pa] on a group's facets (reference area).

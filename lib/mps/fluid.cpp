@@ -562,6 +562,10 @@ template <int dim> double Fluid<dim>::kinetic_energy() const {
   return mps::kinetic_energy(p_, prm_.density * std::pow(prm_.dp, dim));
 }
 
+template <int dim> double Fluid<dim>::potential_energy() const {
+  return mps::potential_energy(p_, prm_.density * std::pow(prm_.dp, dim), prm_.gravity);
+}
+
 template class Fluid<2>;
 template class Fluid<3>;
 

@@ -202,6 +202,7 @@ public:
   double water_level_at(const Vec<dim>& base) const;  // see probes.hpp
   double pressure_at(const Vec<dim>& point) const;    // see probes.hpp (radius re_density; not through pair filters)
   double kinetic_energy() const;                       // see probes.hpp
+  double potential_energy() const;                     // see probes.hpp (the parameters' gravity)
 
 private:
   Parameters<dim> prm_;

@@ -42,11 +42,22 @@ template <int dim> double kinetic_energy(const Particles<dim>& p, double m) {
   return 0.5 * m * e;
 }
 
+template <int dim> double potential_energy(const Particles<dim>& p, double m, const Vec<dim>& g) {
+  double e = 0;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) reduction(+ : e)
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.type[i] == ParticleType::fluid) e -= g.dot(p.position[i]);
+  return m * e;
+}
+
 template double water_level_at<2>(const Particles<2>&, const Vec<2>&, double, double, double);
 template double water_level_at<3>(const Particles<3>&, const Vec<3>&, double, double, double);
 template double pressure_at<2>(const Particles<2>&, const Vec<2>&, const Kernel&);
 template double pressure_at<3>(const Particles<3>&, const Vec<3>&, const Kernel&);
 template double kinetic_energy<2>(const Particles<2>&, double);
 template double kinetic_energy<3>(const Particles<3>&, double);
+template double potential_energy<2>(const Particles<2>&, double, const Vec<2>&);
+template double potential_energy<3>(const Particles<3>&, double, const Vec<3>&);
 
 }  // namespace mpsfem::mps

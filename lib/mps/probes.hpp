@@ -40,5 +40,8 @@ double pressure_at(const Particles<dim>& p, const Vec<dim>& x, const Kernel& w, 
 /// Kinetic energy of the fluid, 1/2 m sum |u|^2 with m = rho dp^dim per particle
 /// [J] in 3D, [J/m] (per unit depth) in 2D.
 template <int dim> double kinetic_energy(const Particles<dim>& p, double particle_mass);
+/// Gravitational potential energy of the fluid, -m sum g . x (origin at x = 0), [J] or [J/m] as
+/// kinetic_energy: with it and the structure's energies, a scene's mechanical energy.
+template <int dim> double potential_energy(const Particles<dim>& p, double particle_mass, const Vec<dim>& gravity);
 
 }  // namespace mpsfem::mps

@@ -90,7 +90,27 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
                                                  "interface_force", "interface_force_ratio", "coupling_iterations",
                                                  "coupling_residual", "coupling_unconverged_steps",
                                                  "coupling_halved_steps", "structure_energy", "wall_displacement", "fluid_centroid",
-                                                 "interface_pressure_force", "frame_angle", "surface_slope"});
+                                                 "interface_pressure_force", "frame_angle", "surface_slope",
+                                                 "mechanical_energy"});
+    if (kind == "mechanical_energy") {
+      // The scene's mechanical energy [J, per unit depth in 2D]: part "total" is the fluid's kinetic
+      // and gravitational energy plus every structure's strain, kinetic and self-weight energy;
+      // "dynamic" leaves out the two gravitational terms. With walls at rest nothing feeds the
+      // scene: what the total gains is numerical (the energy_created metric, issue #19).
+      if (frame) p.fail("kind", "a mechanical_energy probe needs an inertial scene: with a [frame] the walls do work");
+      const std::string part = p.text("part", std::string("total"), {"total", "dynamic"});
+      const bool with_gravity = part == "total";
+      std::vector<const fem::Structure<dim>*> parts;
+      for (const auto& c : structures) parts.push_back(c.model.get());
+      const mps::Fluid<dim>* f = fluid;
+      out.push_back({name, dim == 2 ? "J/m" : "J", [f, parts, with_gravity] {
+                       double e = f ? f->kinetic_energy() + (with_gravity ? f->potential_energy() : 0.0) : 0.0;
+                       for (const auto* s : parts)
+                         e += s->strain_energy() + s->kinetic_energy() + (with_gravity ? s->gravity_potential_energy() : 0.0);
+                       return e;
+                     }});
+      continue;
+    }
     if (kind == "frame_angle") {  // the tank's roll angle theta(t) [deg]
       if (!frame) p.fail("kind", "a frame_angle probe needs a [frame]");
       const mps::Fluid<dim>* f = fluid;

@@ -94,6 +94,10 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
   } else if (m.kind == "first_crossing_time") {
     if (const auto t = first_crossing(d, m.threshold)) res.value = *t;
     else res.missing = "the probe never exceeds the threshold";
+  } else if (m.kind == "energy_created") {
+    const double scale = peak(ref_window);
+    if (scale > 0.0) res.value = (peak(d) - d.y.front()) / scale;
+    else res.missing = "the reference (the dynamic energy) is never positive in the window";
   } else if (m.kind == "tail_growth") {
     res.value = tail_growth(d, m.tail_fraction);
     if (!std::isfinite(res.value)) res.missing = "the earlier part's mean is zero or has no sample";

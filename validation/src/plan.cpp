@@ -47,6 +47,9 @@ std::string MetricSpec::definition() const {
            " of the window / its mean over the equally long part just before (1: no growth)";
   if (kind == "peak_over_reference_peak")
     return "max of '" + probe + "' over the window / max of the reference curve over the same window";
+  if (kind == "energy_created")
+    return "(max of '" + probe + "' over the window - its first value) / max of the reference curve over the window "
+           "(energy created, over the scene's dynamic energy)";
   return kind;
 }
 
@@ -55,7 +58,7 @@ const std::vector<std::string>& metric_kinds() {
       "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
       "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_abs", "max_over_reference", "range",
       "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
-      "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth"};
+      "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth", "energy_created"};
   return kinds;
 }
 
@@ -149,7 +152,8 @@ Plan Plan::read(Section v) {
       // Kinds that read the reference's curve: a published scalar ("value") has none.
       const bool needs_curve = m.kind == "epsilon_percent" || m.kind == "arrival_time_error" ||
                                m.kind == "impulse_rel_error" || m.kind == "peak_time_rel_error" ||
-                               m.kind == "band_fraction" || m.kind == "peak_over_reference_peak";
+                               m.kind == "band_fraction" || m.kind == "peak_over_reference_peak" ||
+                               m.kind == "energy_created";
       using KeyName = std::pair<std::string, std::string>;
       for (const auto& [key, name] : {KeyName{"reference", m.reference}, KeyName{"reference_upper", m.reference_upper}}) {
         if (name.empty()) continue;

@@ -269,3 +269,16 @@ TEST(ValidationGates, FirstCrossingTimeAndTailGrowth) {
   EXPECT_DOUBLE_EQ(up.value, 5.0 / 3.0);
   EXPECT_FALSE(up.pass);
 }
+
+TEST(ValidationGates, EnergyCreatedIsTheGrowthOverTheReferencePeak) {
+  // a created energy that rises from 0.5 to a peak of 2 while the structure's energy peaks at 10:
+  // (2 - 0.5) / 10; a reference that is never positive leaves the metric undefined
+  const TimeSeries created{{0, 1, 2, 3}, {0.5, 2.0, 1.0, 1.5}};
+  const auto r = evaluate(spec("energy_created", 0.2), &created, curve({{0, 1, 2, 3}, {0, 10, 4, 1}}), {});
+  EXPECT_DOUBLE_EQ(r.value, 0.15);
+  EXPECT_TRUE(r.pass);
+  EXPECT_FALSE(evaluate(spec("energy_created", 0.1), &created, curve({{0, 1, 2, 3}, {0, 10, 4, 1}}), {}).pass);
+  const auto none = evaluate(spec("energy_created", 0.2), &created, curve({{0, 1, 2, 3}, {0, 0, 0, 0}}), {});
+  EXPECT_FALSE(none.pass);
+  EXPECT_NE(none.missing.find("never positive"), std::string::npos);
+}
