@@ -198,6 +198,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--restart", restart_validate, "continue the interrupted sweep whose output folder is DIR");
   sweep->add_flag("--any-revision", any_revision, "with --restart: continue checkpoints written by another code revision");
   sweep->add_option("--checkpoint-every", checkpoint_every, "wall-clock time between checkpoints (see run)");
+  sweep->add_option("--jobs", jobs, "run this many variants at a time, each in its own process (see validate --jobs)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--only-run", only_run, "(internal: what --jobs starts) run only this variant's folder")->group("");
 
   std::string h5_file;
   auto* recover = app.add_subcommand("recover", "make the results.h5 of a killed run readable by every HDF5 reader "
@@ -269,6 +272,10 @@ int main(int argc, char** argv) {
       return validation::validate(vo);
     }
     validation::SweepOptions so;
+    vo.jobs = jobs;
+    vo.only_run = only_run;
+    if (!only_run.empty()) continue_hint.clear();  // the --jobs sweep that started it says how
+    vo.executable = fs::read_symlink("/proc/self/exe");
     so.base = vo;
     so.stability = stability;
     for (const auto& v : vary) {

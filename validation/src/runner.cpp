@@ -163,35 +163,35 @@ void announce_twin(const Run& r) {
 }
 
 // --jobs: the runs to run (with --restart: those not finished), each in its own process (`validate
-// ... --only-run NAME`: the same parameters, and with --restart the run's checkpoint continued),
-// jobs at a time, the costliest first; then every run is read back from its folder as --restart
-// reads a finished one. Ctrl-C reaches the processes directly; a SIGTERM to this one is passed
-// on, so that every running run leaves its checkpoint.
+// ... --only-run NAME`, or `sweep ... --only-run variant_K`: the same parameters, and with --restart
+// the run's checkpoint continued), jobs at a time, the costliest first; then every run is read back
+// from its folder as --restart reads a finished one. Ctrl-C reaches the processes directly; a
+// SIGTERM to this one is passed on, so that every running run leaves its checkpoint.
 extern "C" char** environ;
-void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
+struct ProcessRun {
+  Run* run;
+  std::string folder;  // under o.out_dir; also the --only-run the process gets
+};
+void run_as_processes(const std::vector<ProcessRun>& runs, const ValidateOptions& o, const std::vector<std::string>& command) {
   int threads = 1;
 #ifdef _OPENMP
   threads = omp_get_max_threads();
 #endif
-  std::vector<Run*> queue;
-  for (auto& r : runs) {
-    if (!r.twin.empty())
-      announce_twin(r);
-    else if (!(o.restart && folder_state(o.out_dir / r.name) == FolderState::finished))
-      queue.push_back(&r);
-  }
-  auto cost = [](const Run* r) {
-    const auto s = r->sim->size();
+  std::vector<const ProcessRun*> queue;
+  for (const auto& r : runs)
+    if (!(o.restart && folder_state(o.out_dir / r.folder) == FolderState::finished)) queue.push_back(&r);
+  auto cost = [](const ProcessRun* p) {
+    const auto s = p->run->sim->size();
     const double units = double(s.fluid_particles + s.boundary_particles + s.structure_dofs);
-    return units * r->sim->end_time() / std::max(r->sim->dt_ceiling(), 1e-12);
+    return units * p->run->sim->end_time() / std::max(p->run->sim->dt_ceiling(), 1e-12);
   };
-  std::stable_sort(queue.begin(), queue.end(), [&](const Run* a, const Run* b) { return cost(a) > cost(b); });
+  std::stable_sort(queue.begin(), queue.end(), [&](const ProcessRun* a, const ProcessRun* b) { return cost(a) > cost(b); });
   std::cerr << "== " << queue.size() << " run(s), " << std::min<std::size_t>(o.jobs, queue.size())
             << " at a time on " << threads << " thread(s) shared between them\n";
 
   // A run gets the threads divided by the runs that will run beside it: the last one alone gets
   // them all.
-  auto start = [&](const Run& r, int per_job) {
+  auto start = [&](const ProcessRun& r, int per_job) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e; ++e)
       if (std::string(*e).rfind("OMP_NUM_THREADS=", 0) != 0) env_text.emplace_back(*e);
@@ -199,9 +199,10 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     std::vector<char*> envp;
     for (auto& e : env_text) envp.push_back(e.data());
     envp.push_back(nullptr);
-    std::vector<std::string> args{o.executable.string(), "validate", o.case_file.string(), "--tier", o.tier,
-                                  o.restart ? "--restart" : "--out", o.out_dir.string(), "--only-run", r.name,
-                                  "--no-plots"};
+    std::vector<std::string> args{o.executable.string()};
+    args.insert(args.end(), command.begin(), command.end());
+    args.insert(args.end(), {"--tier", o.tier, o.restart ? "--restart" : "--out", o.out_dir.string(), "--only-run",
+                             r.folder, "--no-plots"});
     for (const auto& s : o.overrides) args.insert(args.end(), {"--set", s});
     if (!o.reference_dir.empty()) args.insert(args.end(), {"--reference-dir", o.reference_dir.string()});
     if (o.any_revision) args.push_back("--any-revision");
@@ -216,7 +217,7 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     return pid;
   };
 
-  std::map<pid_t, const Run*> running;
+  std::map<pid_t, const ProcessRun*> running;
   std::vector<std::string> broken, interrupted;  // runs whose process did not end as a run ends
   std::size_t next = 0;
   bool stopping = false;
@@ -224,8 +225,8 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     while (!stopping && next < queue.size() && running.size() < static_cast<std::size_t>(o.jobs)) {
       const std::size_t beside = std::min<std::size_t>(o.jobs, running.size() + (queue.size() - next));
       const int per_job = std::max(1, threads / static_cast<int>(beside));
-      const Run* r = queue[next++];
-      std::cerr << "== run " << r->name << ": started on " << per_job << " thread(s)\n";
+      const ProcessRun* r = queue[next++];
+      std::cerr << "== run " << r->run->name << ": started on " << per_job << " thread(s)\n";
       running[start(*r, per_job)] = r;
     }
     if (!stopping && interrupt_requested()) {
@@ -240,7 +241,7 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     }
     const auto it = running.find(done);
     if (it == running.end()) continue;
-    const std::string name = it->second->name;
+    const std::string name = it->second->run->name;
     running.erase(it);
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 130 || code == 128 + SIGINT || code == 128 + SIGTERM) interrupted.push_back(name);
@@ -257,10 +258,9 @@ void run_as_processes(std::vector<Run>& runs, const ValidateOptions& o) {
     for (const auto& b : broken) list += (list.empty() ? "" : ", ") + b;
     throw std::runtime_error("--jobs: the process of run " + list + " ended without finishing its run (its message is above)");
   }
-  for (auto& r : runs) {
-    if (!r.twin.empty()) continue;
-    load(r, o.out_dir / r.name);
-    if (r.failed) std::cerr << "run '" << r.name << "' stopped: " << r.failure << "\n";
+  for (const auto& r : runs) {
+    load(*r.run, o.out_dir / r.folder);
+    if (r.run->failed) std::cerr << "run '" << r.run->name << "' stopped: " << r.run->failure << "\n";
   }
 }
 
@@ -903,7 +903,12 @@ int validate(const ValidateOptions& o) {
   io::prepare_output_directory(o.out_dir);
   const auto start = std::chrono::steady_clock::now();
   if (!from && !child && o.jobs > 1) {
-    run_as_processes(runs, o);
+    std::vector<ProcessRun> list;
+    for (auto& r : runs) {
+      if (r.twin.empty()) list.push_back({&r, r.name});
+      else announce_twin(r);
+    }
+    run_as_processes(list, o, {"validate", o.case_file.string()});
   } else {
     for (auto& r : runs) {
       if (from || (child && r.name != o.only_run)) continue;
@@ -1054,24 +1059,50 @@ int sweep(const SweepOptions& so) {
       }
     combos = next;
   }
+  const auto folder_of = [](std::size_t k) { return "variant_" + std::to_string(k); };
+  // --only-run variant_K (what --jobs starts): build and run that variant only, into its folder.
+  const bool child = !o.only_run.empty();
+  std::size_t only = 0;
+  if (child) {
+    while (only < combos.size() && folder_of(only) != o.only_run) ++only;
+    if (only == combos.size())
+      throw InputError(o.case_file.string(), "--only-run", "no variant '" + o.only_run + "' in this sweep");
+  }
   Plan plan;
   std::vector<Run> runs;
-  for (const auto& c : combos) {
+  for (std::size_t k = 0; k < combos.size(); ++k) {
+    const auto& c = combos[k];
     std::string label;
     for (const auto& kv : c) {  // "a.b.key=value" -> "key=value" (a value may contain dots: "6.25 mm")
       const auto eq = kv.find('=');
       label += (label.empty() ? "" : ", ") + kv.substr(kv.rfind('.', eq) + 1);
     }
-    runs.push_back(prepare(o, c, label, "sweep", label, &plan));
+    if (!child || k == only) runs.push_back(prepare(o, c, label, "sweep", label, &plan));
   }
   References refs(plan, o);
   refs.check(used_references(plan, true, false));
   {
     std::vector<std::pair<Run*, fs::path>> folders;
-    for (std::size_t k = 0; k < runs.size(); ++k) folders.emplace_back(&runs[k], o.out_dir / ("variant_" + std::to_string(k)));
+    for (std::size_t k = 0; k < runs.size(); ++k) folders.emplace_back(&runs[k], o.out_dir / folder_of(child ? only : k));
     check_run_folders(o, folders);
   }
   io::prepare_output_directory(o.out_dir);
+  if (child) {
+    execute(runs.front(), o, o.out_dir / o.only_run);
+    return runs.front().failed ? 1 : 0;
+  }
+  const bool in_processes = o.jobs > 1;  // then every variant is run first, each in its own process
+  if (in_processes) {
+    std::vector<ProcessRun> list;
+    for (std::size_t k = 0; k < runs.size(); ++k) list.push_back({&runs[k], folder_of(k)});
+    std::vector<std::string> command{"sweep", o.case_file.string()};
+    for (const auto& [key, values] : so.vary) {
+      std::string v = key + "=";
+      for (std::size_t i = 0; i < values.size(); ++i) v += (i ? "," : "") + values[i];
+      command.insert(command.end(), {"--vary", v});
+    }
+    run_as_processes(list, o, command);
+  }
   std::vector<const MetricSpec*> metrics;
   for (const auto& m : plan.metrics)
     if (m.run == "base") metrics.push_back(&m);
@@ -1104,8 +1135,10 @@ int sweep(const SweepOptions& so) {
   int failures = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     auto& r = runs[k];
-    std::cerr << "== sweep " << (k + 1) << "/" << runs.size() << ": " << r.label << "\n";
-    execute(r, o, o.out_dir / ("variant_" + std::to_string(k)));
+    if (!in_processes) {
+      std::cerr << "== sweep " << (k + 1) << "/" << runs.size() << ": " << r.label << "\n";
+      execute(r, o, o.out_dir / folder_of(k));
+    }
     failures += r.failed;
     csv << "\"" << r.label << "\"";
     for (const auto& kv : combos[k]) csv << ",\"" << kv.substr(kv.find('=') + 1) << "\"";

@@ -31,7 +31,7 @@ struct ValidateOptions {
   bool any_revision = false;          // with restart: checkpoints of another code revision too
   double checkpoint_interval_s = -1;  // < 0: the case's time.checkpoint_wall_interval
   /// --jobs: run this many of the runs at a time, each in its own process (`executable validate
-  /// ... --only-run NAME`) on threads / jobs OpenMP threads. Pays where a run cannot use every
+  /// ... --only-run NAME`, a sweep's `... --only-run variant_K`) on threads / jobs OpenMP threads. Pays where a run cannot use every
   /// core: the PPE's AMG solve is single-threaded (README "Coupled runs").
   int jobs = 1;
   std::filesystem::path executable;  // this program (for the --jobs processes)
