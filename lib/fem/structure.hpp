@@ -190,6 +190,8 @@ public:
   /// Consistent nodal forces of a uniform traction t [Pa] on a group's facets (reference area).
   Eigen::VectorXd nodal_forces_from_traction(const std::string& group, const Vec<dim>& traction) const;
 
+  /// The nodal forces of set_external_forces (all dofs; empty before the first call).
+  const Eigen::VectorXd& applied_nodal_forces() const { return nodal_external_; }
   /// External force for the next step: consistent gravity load + set_external_forces (all dofs).
   Eigen::VectorXd external_force() const;
   /// Internal force f_int(u) at the current state (all dofs). On fixed dofs, f_int - f_ext is

@@ -24,5 +24,5 @@ add_dependencies(mpsfem_scene mpsfem_revision)
 target_include_directories(mpsfem_scene PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 if(MPSFEM_BUILD_TESTS)
-  mpsfem_add_unit_test(scene_unit_tests SOURCES tests/test_scene_checks.cpp tests/test_scene_subiteration.cpp tests/test_scene_walls.cpp tests/test_scene_time.cpp LIBS mpsfem_scene)
+  mpsfem_add_unit_test(scene_unit_tests SOURCES tests/test_scene_checks.cpp tests/test_scene_subiteration.cpp tests/test_scene_walls.cpp tests/test_scene_time.cpp tests/test_scene_energy.cpp LIBS mpsfem_scene)
 endif()

@@ -89,7 +89,7 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
                                                  "fluid_kinetic_energy", "fluid_max_speed", "surface_particles_below",
                                                  "interface_force", "interface_force_ratio", "coupling_iterations",
                                                  "coupling_residual", "coupling_unconverged_steps",
-                                                 "coupling_halved_steps", "structure_energy", "wall_displacement", "fluid_centroid",
+                                                 "coupling_halved_steps", "coupling_energy_error", "structure_energy", "wall_displacement", "fluid_centroid",
                                                  "interface_pressure_force", "frame_angle", "surface_slope",
                                                  "mechanical_energy"});
     if (kind == "mechanical_energy") {
@@ -136,7 +136,8 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
       continue;
     }
     if (kind == "interface_force" || kind == "interface_force_ratio" || kind == "interface_pressure_force" || kind == "coupling_iterations" ||
-        kind == "coupling_residual" || kind == "coupling_unconverged_steps" || kind == "coupling_halved_steps") {
+        kind == "coupling_residual" || kind == "coupling_unconverged_steps" || kind == "coupling_halved_steps" ||
+        kind == "coupling_energy_error") {
       // The total nodal force of an interface (force audit), or its magnitude over a reference load (FIE).
       const std::string cname = p.text("coupling");
       const CouplingComponent<dim>* c = nullptr;
@@ -151,6 +152,8 @@ std::vector<Probe> read_probes(Section root, std::vector<StructureComponent<dim>
         out.push_back({name, "1", [c] { return static_cast<double>(c->unconverged_steps); }});
       } else if (kind == "coupling_halved_steps") {  // failed steps so far taken again as halves
         out.push_back({name, "1", [c] { return static_cast<double>(c->halved_steps); }});
+      } else if (kind == "coupling_energy_error") {  // energy the partitioned step created at the interface so far
+        out.push_back({name, dim == 2 ? "J/m" : "J", [c] { return c->interface_energy_error; }});
       } else if (kind == "interface_force") {
         const int comp = component_index(p, dim);
         out.push_back({name, dim == 2 ? "N/m" : "N", [c, comp] { return c->audit.nodal_total[comp]; }});

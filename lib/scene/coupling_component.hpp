@@ -27,6 +27,27 @@ struct CouplingComponent {
   long halved_steps = 0;                       // failed steps taken again as two halves (step_halvings)
   /// Stops the run when the interface force alternates step to step (coupling/alternation_monitor.hpp).
   coupling::AlternationMonitor<dim> alternation{20, 0.2};
+
+  /// Energy the partitioned step has created at the interface so far [J, per unit depth in 2D]
+  /// (the energy transfer analysis of Piperno & Farhat 2001). Over a structure step the structure
+  /// receives F . du, with F = (F_n + F_n+1) / 2 the load average of Newmark's energy identity
+  /// (gamma = 1/2, beta = 1/4), and the fluid gives F . dx, dx the move of the interface it saw:
+  /// staggered, the previous step's du; sub-iterated, the converged trial's move, du to the
+  /// tolerance. Zero for a strongly coupled step; an added-mass instability makes it grow.
+  double interface_energy_error = 0;
+  Eigen::VectorXd seen_displacement;  // the structure displacement at which the fluid last saw the interface
+
+  /// A structure step's share: its loads before (F_n) and after (F_n+1), its displacement before
+  /// and after, and the displacement at which the fluid's step placed the interface particles.
+  void account_interface_energy(const Eigen::VectorXd& load_before, const Eigen::VectorXd& load_after,
+                                const Eigen::VectorXd& u_before, const Eigen::VectorXd& u_after, const Eigen::VectorXd& seen) {
+    if (seen_displacement.size() != seen.size()) seen_displacement = u_before;  // the first step: at rest before
+    if (load_after.size() == u_after.size()) {
+      const Eigen::VectorXd du = (u_after - u_before) - (seen - seen_displacement);
+      interface_energy_error += 0.5 * (load_after.dot(du) + (load_before.size() == du.size() ? load_before.dot(du) : 0.0));
+    }
+    seen_displacement = seen;
+  }
 };
 
 /// Reads [coupling.<name>] and attaches the interface particles to the fluid (before its first step).

@@ -130,13 +130,18 @@ void SceneSimulation<dim>::advance(double dt) {
     for (std::size_t k = 0; k < structures_.size(); ++k) {
       structure_window_dt_[k] += dt;
       auto& model = *structures_[k].model;
-      if (const int c = coupling_of_[k]; c >= 0) {
+      const int c = coupling_of_[k];
+      if (c >= 0) {
         if (!couplings_[c].interface->loads_ready()) continue;
+        load_before_ = model.applied_nodal_forces();
         couplings_[c].interface->apply_loads(model);
+        u_before_ = model.displacements();  // where the fluid's steps of this window saw the interface
       }
       apply_frame_load(k, model.time() + structure_window_dt_[k]);
       newton_iterations_ += model.step(structure_window_dt_[k]).newton_iterations;
       structure_window_dt_[k] = 0.0;
+      if (c >= 0)
+        couplings_[c].account_interface_energy(load_before_, model.applied_nodal_forces(), u_before_, model.displacements(), u_before_);
     }
   }
 }
@@ -244,6 +249,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     if (k == 1 && c.audit.pressure_magnitude == 0.0 && c.audit.nodal_total.norm() == 0.0) {
       c.subiterations = 1;
       c.subiteration_residual = 0.0;
+      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, s.displacements(), trial);
       return;
     }
     // |r| relative to the step's displacement increment, not to |d|: on the gate |d| grows to
@@ -257,12 +263,14 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) {
       c.subiterations = k;
       c.subiteration_residual = residual;
+      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, d, trial);
       return;
     }
     if (k == o.max_subiterations && residual <= o.accept_residual) {
       c.subiterations = k;
       c.subiteration_residual = residual;
       ++c.unconverged_steps;
+      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, d, trial);
       return;
     }
     if (k == o.max_subiterations) {
@@ -427,6 +435,8 @@ void SceneSimulation<dim>::archive(StateArchive& a, LoopState& loop) {
     a.value("unconverged_steps", c.unconverged_steps);
     a.value("subiterations", c.subiterations);
     a.value("subiteration_residual", c.subiteration_residual);
+    a.value("interface_energy_error", c.interface_energy_error);
+    a.vector("seen_displacement", c.seen_displacement);
   }
   if (accelerator_) {
     StateArchive::Scope s(a, "accelerator");

@@ -97,6 +97,7 @@ private:
   int stage_structure_ = -1, stage_output_ = -1, stage_probes_ = -1, stage_interface_motion_ = -1,
       stage_interface_loads_ = -1, stage_checks_ = -1, stage_subiteration_ = -1;
   long newton_iterations_ = 0, ppe_iterations_ = 0, fluid_solves_ = 0;
+  Eigen::VectorXd u_before_, load_before_;  // a staggered structure step's displacement and load at its start
 };
 
 }  // namespace mpsfem::scene

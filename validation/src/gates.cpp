@@ -95,9 +95,12 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
     if (const auto t = first_crossing(d, m.threshold)) res.value = *t;
     else res.missing = "the probe never exceeds the threshold";
   } else if (m.kind == "energy_created") {
+    // the energy gained over the last tail_fraction of the window (after a start-up), over the
+    // reference's peak in the whole window
+    const TimeSeries tail = d.window(t1 - m.tail_fraction * (t1 - t0), t1);
     const double scale = peak(ref_window);
-    if (scale > 0.0) res.value = (peak(d) - d.y.front()) / scale;
-    else res.missing = "the reference (the dynamic energy) is never positive in the window";
+    if (scale > 0.0 && !tail.empty()) res.value = (peak(tail) - tail.y.front()) / scale;
+    else res.missing = "the reference (an energy) is never positive in the window";
   } else if (m.kind == "tail_growth") {
     res.value = tail_growth(d, m.tail_fraction);
     if (!std::isfinite(res.value)) res.missing = "the earlier part's mean is zero or has no sample";

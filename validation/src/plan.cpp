@@ -48,8 +48,9 @@ std::string MetricSpec::definition() const {
   if (kind == "peak_over_reference_peak")
     return "max of '" + probe + "' over the window / max of the reference curve over the same window";
   if (kind == "energy_created")
-    return "(max of '" + probe + "' over the window - its first value) / max of the reference curve over the window "
-           "(energy created, over the scene's dynamic energy)";
+    return "(max of '" + probe + "' over the last " + std::to_string(tail_fraction) +
+           " of the window - its value where that part starts) / max of the reference curve over the window "
+           "(energy created after the start-up, over an energy of the scene)";
   return kind;
 }
 
@@ -149,6 +150,9 @@ Plan Plan::read(Section v) {
       }
       if (m.limit && m.range) s.fail("range", "give either limit or range, not both");
       m.why = s.text("why");
+      // stability = true: a numerical-stability criterion (energy created), not an accuracy gate:
+      // `sweep --stability` classes a run failing it unstable, not wrong (issue #19).
+      m.stability = s.flag("stability", false);
       // Kinds that read the reference's curve: a published scalar ("value") has none.
       const bool needs_curve = m.kind == "epsilon_percent" || m.kind == "arrival_time_error" ||
                                m.kind == "impulse_rel_error" || m.kind == "peak_time_rel_error" ||

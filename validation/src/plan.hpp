@@ -44,6 +44,7 @@ struct MetricSpec {
   double t_start = 0.0, t_end = 1e300;  // the probe's samples used (all by default) [s]
   double threshold = 0.0;               // arrival_time_error, first_crossing_time: level (probe unit)
   std::string why;  // where the tolerance comes from
+  bool stability = false;  // a stability criterion: failing it makes a `sweep --stability` run unstable
   std::string definition() const;
 };
 

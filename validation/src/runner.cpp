@@ -1148,10 +1148,13 @@ int sweep(const SweepOptions& so) {
     md << "| " << r.label << " | " << r.result.size.structure_nodes << " | " << r.result.size.fluid_particles << " | "
        << r.result.steps << " | " << fmt(r.result.wall_time_s) << " |";
     toml::table pt{{"label", r.label}, {"wall_time_s", r.result.wall_time_s}};
-    std::string failing_gates;  // of a finished run (--stability)
+    std::string failing_gates, failing_criteria;  // of a finished run (--stability): accuracy, stability
     for (const auto* m : metrics) {
       const auto e = evaluate_one(*m, r, refs);
-      if ((m->limit || m->range) && !e.pass) failing_gates += (failing_gates.empty() ? "" : ", ") + m->name + " = " + fmt(e.value);
+      if ((m->limit || m->range) && !e.pass) {
+        auto& list = m->stability ? failing_criteria : failing_gates;
+        list += (list.empty() ? "" : ", ") + m->name + " = " + fmt(e.value);
+      }
       csv << "," << std::setprecision(10) << e.value;
       md << " " << fmt(e.value) << " |";
       if (is_relative_error(m->kind)) {
@@ -1165,8 +1168,11 @@ int sweep(const SweepOptions& so) {
     points.push_back(pt);
     csv.flush();
     if (so.stability) {
-      const std::string cls = r.failed ? "unstable" : failing_gates.empty() ? "stable" : "wrong";
-      std::string why = r.failed ? r.result.failure : failing_gates;
+      // unstable: it stopped on a numerical failure, or finished failing a stability criterion
+      // (energy created at the interface); wrong: it finished and an accuracy gate fails.
+      const bool unstable = r.failed || !failing_criteria.empty();
+      const std::string cls = unstable ? "unstable" : failing_gates.empty() ? "stable" : "wrong";
+      std::string why = r.failed ? r.result.failure : unstable ? failing_criteria : failing_gates;
       if (why.size() > 400) why = why.substr(0, 400) + " ...";
       const double solves = r.result.steps > 0 ? static_cast<double>(r.result.fluid_solves) / r.result.steps : std::nan("");
       std::string cell = why;  // a Markdown cell: no pipes, no newlines

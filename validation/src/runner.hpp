@@ -50,7 +50,7 @@ struct SweepOptions {
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;  // key -> values (text)
   /// --stability: a stability envelope (issue #19). Each variant is classified: unstable (the run
   /// stopped on a numerical failure: the added-mass alarm, a health check, an invariant, a solver;
-  /// its diagnostic kept), wrong (it finished and a gate of the case fails) or stable (it finished
+  /// its diagnostic kept; or it finished failing a metric marked `stability = true`), wrong (it finished and a gate of the case fails) or stable (it finished
   /// and every gate passes). Writes envelope.md / envelope.csv and envelope.png; an unstable
   /// variant is then a result, not a failure of the sweep.
   bool stability = false;

@@ -270,15 +270,21 @@ TEST(ValidationGates, FirstCrossingTimeAndTailGrowth) {
   EXPECT_FALSE(up.pass);
 }
 
-TEST(ValidationGates, EnergyCreatedIsTheGrowthOverTheReferencePeak) {
-  // a created energy that rises from 0.5 to a peak of 2 while the structure's energy peaks at 10:
-  // (2 - 0.5) / 10; a reference that is never positive leaves the metric undefined
-  const TimeSeries created{{0, 1, 2, 3}, {0.5, 2.0, 1.0, 1.5}};
-  const auto r = evaluate(spec("energy_created", 0.2), &created, curve({{0, 1, 2, 3}, {0, 10, 4, 1}}), {});
-  EXPECT_DOUBLE_EQ(r.value, 0.15);
+TEST(ValidationGates, EnergyCreatedIsTheLateGrowthOverTheReferencePeak) {
+  // a created energy 0.5, 2, 1, 1.5, 3 at t = 0..4 while the structure's energy peaks at 10: over
+  // the whole run (3 - 0.5) / 10; over its last half, t = 2..4, (3 - 1) / 10 (a start-up left out)
+  const TimeSeries created{{0, 1, 2, 3, 4}, {0.5, 2.0, 1.0, 1.5, 3.0}};
+  const Reference energy = curve({{0, 1, 2, 3, 4}, {0, 10, 4, 1, 1}});
+  auto whole = spec("energy_created", 0.25);
+  whole.tail_fraction = 1.0;
+  const auto r = evaluate(whole, &created, energy, {});
+  EXPECT_DOUBLE_EQ(r.value, 0.25);
   EXPECT_TRUE(r.pass);
-  EXPECT_FALSE(evaluate(spec("energy_created", 0.1), &created, curve({{0, 1, 2, 3}, {0, 10, 4, 1}}), {}).pass);
-  const auto none = evaluate(spec("energy_created", 0.2), &created, curve({{0, 1, 2, 3}, {0, 0, 0, 0}}), {});
+  auto late = spec("energy_created", 0.15);
+  late.tail_fraction = 0.5;
+  EXPECT_DOUBLE_EQ(evaluate(late, &created, energy, {}).value, 0.2);
+  EXPECT_FALSE(evaluate(late, &created, energy, {}).pass);
+  const auto none = evaluate(whole, &created, curve({{0, 1, 2, 3, 4}, {0, 0, 0, 0, 0}}), {});
   EXPECT_FALSE(none.pass);
   EXPECT_NE(none.missing.find("never positive"), std::string::npos);
 }

@@ -1,0 +1,69 @@
+// The interface energy account of a partitioned step (CouplingComponent::account_interface_energy):
+// zero when the fluid saw the interface where the structure went; flat where the staggered scheme
+// is stable and growing where it is not (the added-mass instability of a one-dof model).
+#include <gtest/gtest.h>
+
+#include "scene/coupling_component.hpp"
+
+namespace mpsfem::scene {
+namespace {
+
+Eigen::VectorXd one(double x) { return Eigen::VectorXd::Constant(1, x); }
+
+TEST(InterfaceEnergy, AConvergedStepCreatesNone) {
+  CouplingComponent<2> c;
+  double u = 0.0, F = 0.0;
+  for (int n = 0; n < 50; ++n) {  // an arbitrary motion under an arbitrary load; the fluid saw u_n+1
+    const double u_next = u + 1e-3 * std::sin(0.3 * n), F_next = -100.0 + 30.0 * std::cos(0.7 * n);
+    c.account_interface_energy(one(F), one(F_next), one(u), one(u_next), one(u_next));
+    u = u_next, F = F_next;
+  }
+  EXPECT_NEAR(c.interface_energy_error, 0.0, 1e-15);
+}
+
+// A one-dof structure (mass m_s, spring k, Newmark gamma = 1/2, beta = 1/4) under a suddenly applied
+// load p0, wetted by an ideal fluid of added mass m_a, coupled by the staggered scheme of Causin,
+// Gerbeau & Nobile's model problem: the fluid, placed at u_n, answers with p0 - m_a a_n, so that
+// a_n+1 ~ -(m_a / m_s) a_n and the scheme is unstable from m_a = m_s. The account must stay flat
+// after the start-up below that ratio and grow without bound above it.
+struct StaggeredOscillator {
+  double m_s = 1.0, k = 1.0e4, m_a = 0, dt = 1.0e-3, p0 = -1.0;  // omega dt = 0.1
+  double u = 0, v = 0, a = 0, F = 0;
+  CouplingComponent<2> c;
+  double energy() const { return 0.5 * m_s * v * v + 0.5 * k * u * u; }
+  void step() {
+    const double F_next = p0 - m_a * a;  // the fluid saw the interface at u_n, accelerating at a_n
+    const double h = 0.25 * dt * dt;
+    const double u_next = (u + dt * v + h * a + h * F_next / m_s) / (1.0 + h * k / m_s);
+    const double a_next = (F_next - k * u_next) / m_s;
+    c.account_interface_energy(one(F), one(F_next), one(u), one(u_next), one(u));
+    v += 0.5 * dt * (a + a_next), u = u_next, a = a_next, F = F_next;
+  }
+};
+
+TEST(InterfaceEnergy, TheStaggeredLagFeedsTheAddedMassInstability) {
+  for (const double ratio : {0.5, 1.5}) {
+    StaggeredOscillator o;
+    o.m_a = ratio * o.m_s;
+    double peak = 0.0, half = 0.0;
+    for (int n = 0; n < 300; ++n) {
+      o.step();
+      if (n < 150) peak = std::max(peak, o.energy());
+      if (n == 149) half = o.c.interface_energy_error;
+    }
+    const double late = (o.c.interface_energy_error - half) / peak;  // created over the second half
+    if (ratio < 1.0) EXPECT_LT(late, 0.01) << "m_a / m_s = " << ratio << ": the stable scheme created energy";
+    else EXPECT_GT(late, 1.0e3) << "m_a / m_s = " << ratio << ": the added-mass instability created none";
+  }
+}
+
+TEST(InterfaceEnergy, TheFirstStepStartsFromRest) {
+  // before any step the fluid saw the structure at its initial displacement: a first staggered
+  // step under a suddenly applied load F creates F du / 2 (Newmark's average of 0 and F)
+  CouplingComponent<2> c;
+  c.account_interface_energy(Eigen::VectorXd(), one(-200.0), one(0.0), one(-1e-4), one(0.0));
+  EXPECT_DOUBLE_EQ(c.interface_energy_error, 0.5 * 200.0 * 1e-4);
+}
+
+}  // namespace
+}  // namespace mpsfem::scene
