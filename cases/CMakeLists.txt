@@ -178,7 +178,8 @@ set_tests_properties(ci.hydrostatic_plate_3d PROPERTIES LABELS pending)
 # Two points of hydrostatic_plate's measured stability envelope (issue #19; its README "Stability
 # envelope"), ci resolution, to 0.1 s: the default scheme (IQN-ILS) at the case's plate is stable;
 # the staggered scheme at rho_s = 8100 kg/m^3, the heaviest plate it was measured unstable at (10800:
-# stable), is stopped by the added-mass alarm with its diagnostic and writes nothing after it.
+# stable), is stopped by the added-mass alarm with its diagnostic and writes nothing after it; with
+# the alarm off it runs on and the energy criterion (energy_created) classes it unstable.
 add_test(NAME stability_envelope.hydrostatic_plate
          COMMAND ${PROJECT_SOURCE_DIR}/tests/envelope_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
                  ${CMAKE_CURRENT_SOURCE_DIR}/hydrostatic_plate ${PROJECT_BINARY_DIR}/stability_envelope_hydrostatic_plate
