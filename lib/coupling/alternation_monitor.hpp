@@ -14,7 +14,11 @@
 // decaying (the window's second half has at least 0.8 x the first half's mean r), so a start-up
 // transient near the stability limit that dies out (hydrostatic_plate with CSS at rho_s / rho_f =
 // 10.8, dt = 1 ms: a 3-step ring of 0.55-2.0 x the load, down 30 % in 10 steps) runs on. A dry
-// interface (F = 0) is never flagged. No fluid or FE dependency (unit tests: the series alone).
+// interface (F = 0) is never flagged. The load the roughness is measured against is the larger of
+// |F| and the magnitude of the pressure forces on the interface's faces, sum_j p_j l0_j: on a
+// structure wetted on both faces (a baffle in oil) the net force is a small difference of two large
+// ones, and the fluid's pressure noise alone is many times 20 % of it (sloshing_baffle at rest:
+// ~0.3 N/m net between faces of ~35 N/m each). No fluid or FE dependency (unit tests: the series alone).
 #include <cmath>
 #include <deque>
 #include <optional>
@@ -31,15 +35,16 @@ public:
   /// window: steps (>= 2); limit: r_n over the mean |F| [-]; limit <= 0 switches it off.
   AlternationMonitor(int window, double limit) : window_(window), limit_(limit) {}
 
-  /// The force of the step just taken. Returns the diagnostic when the series now shows the
-  /// signature (then on every later call while it persists).
-  std::optional<std::string> add(const Vec<dim>& force) {
+  /// The force of the step just taken and the magnitude of the pressure forces on the interface's
+  /// faces (0: take |force|). Returns the diagnostic when the series now shows the signature (then
+  /// on every later call while it persists).
+  std::optional<std::string> add(const Vec<dim>& force, double pressure_magnitude = 0) {
     if (limit_ <= 0) return std::nullopt;
     forces_.push_back(force);
     if (forces_.size() > 3) forces_.pop_front();
     if (forces_.size() < 3) return std::nullopt;
     rough_.push_back(0.25 * (forces_[2] - 2 * forces_[1] + forces_[0]).norm());
-    size_.push_back(forces_[2].norm());
+    size_.push_back(std::max(forces_[2].norm(), pressure_magnitude));
     if (static_cast<int>(rough_.size()) > window_) rough_.pop_front(), size_.pop_front();
     if (static_cast<int>(rough_.size()) < window_) return std::nullopt;
     double mean_force = 0, mean_rough = 0;
@@ -56,7 +61,8 @@ public:
     os << "the interface force oscillates at the step's scale (the added-mass instability of a partitioned "
           "step): on "
        << rough_steps << " of the last " << window_ << " steps its second difference |F_n - 2 F_n-1 + F_n-2| / 4 exceeded "
-       << 100 * limit_ << " % of the mean |F| " << mean_force << (dim == 2 ? " N/m" : " N") << " (mean "
+       << 100 * limit_ << " % of the mean load " << mean_force << (dim == 2 ? " N/m" : " N")
+       << " (the larger of |F| and the faces' pressure force; mean "
        << 100 * mean_rough / mean_force
        << " %), not decaying: couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for "
           "this scheme and step";

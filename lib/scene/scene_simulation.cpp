@@ -294,7 +294,7 @@ template <int dim>
 void SceneSimulation<dim>::check_invariants(long step, double t) {
   // the staggered scheme's added-mass alarm (coupling/alternation_monitor.hpp), then the scene's checks
   for (auto& c : couplings_)
-    if (auto what = c.alternation.add(c.audit.nodal_total))
+    if (auto what = c.alternation.add(c.audit.nodal_total, c.audit.pressure_magnitude))
       throw NumericalError("coupling '" + c.name + "' at step " + std::to_string(step) + " (t = " + std::to_string(t) +
                            " s): " + *what);
   if (checks_.empty()) return;

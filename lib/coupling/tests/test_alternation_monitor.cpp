@@ -70,3 +70,24 @@ TEST(AlternationMonitor, ALimitOfZeroSwitchesItOff) {
   AlternationMonitor<2> m(20, 0.0);
   EXPECT_EQ(first_alarm(m, [](int n) { return 1.0 + 0.9 * (n % 2 ? -1 : 1); }, 100), -1);
 }
+
+TEST(AlternationMonitor, MeasuresATwoFacedInterfaceAgainstItsFacesPressureForce) {
+  // a baffle wetted on both faces: a net force of 0.3 N/m whose MPS noise alternates by 50 % of
+  // it, while each face carries 35 N/m. Against the net force it is the signature; against the
+  // faces' 70 N/m of pressure force it is 0.2 % and quiet. A real instability grows past that too.
+  const auto noisy = [](int n) { return 0.3 * (1 + 0.5 * (n % 2 ? -1 : 1)); };
+  AlternationMonitor<2> net(20, 0.2), faces(20, 0.2);
+  int net_alarm = -1, faces_alarm = -1;
+  for (int n = 0; n < 200; ++n) {
+    if (net_alarm < 0 && net.add(Vec<2>(noisy(n), 0.0))) net_alarm = n;
+    if (faces_alarm < 0 && faces.add(Vec<2>(noisy(n), 0.0), 70.0)) faces_alarm = n;
+  }
+  EXPECT_EQ(net_alarm, 21);
+  EXPECT_EQ(faces_alarm, -1);
+  AlternationMonitor<2> growing(20, 0.2);
+  int grown = -1;
+  for (int n = 0; n < 200 && grown < 0; ++n)
+    if (growing.add(Vec<2>(0.3 + 0.3 * std::pow(1.1, n) * (n % 2 ? -1 : 1), 0.0), 70.0)) grown = n;
+  EXPECT_GT(grown, 21);  // once its alternation reaches 20 % of the faces' load
+  EXPECT_LT(grown, 80);
+}
