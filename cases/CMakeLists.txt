@@ -186,3 +186,14 @@ add_test(NAME stability_envelope.hydrostatic_plate
                  "8100 kg/m^3" "0.1 s"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(stability_envelope.hydrostatic_plate PROPERTIES LABELS acceptance TIMEOUT 900)
+
+# The staggered scheme's measured boundary on sloshing_baffle (its README "Stability envelope"), ci
+# tier, case 1: CSS with a baffle of 4400 kg/m^3 (rho_s/rho_f 4.8) is stopped by the added-mass
+# alarm, with 8800 (9.6) it runs to 1 s and is stable. The default (IQN-ILS) point is
+# ci.sloshing_baffle, whose gates include the energy criterion. ~70 s on one thread.
+add_test(NAME stability_envelope.sloshing_baffle
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/envelope_css_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sloshing_baffle ${PROJECT_BINARY_DIR}/stability_envelope_sloshing_baffle
+                 baffle baffle "4400 kg/m^3" "8800 kg/m^3"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(stability_envelope.sloshing_baffle PROPERTIES LABELS acceptance TIMEOUT 900)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The staggered scheme's boundary on a case's measured stability envelope (issue #19; the case's
+# README "Stability envelope"), at the ci resolution: CSS with a structure of density RHO_OUT, the
+# heaviest measured outside its stable region, must be classified unstable, stopped by the
+# added-mass alarm, its probes ending where it stopped and holding no NaN; with RHO_IN, the
+# lightest measured inside, it must run to its end and be classified stable (no alarm, every gate
+# and the energy criterion passing).
+#   envelope_css_test.sh MPSFEM PYTHON CASE OUT COUPLING STRUCTURE RHO_OUT RHO_IN
+set -u
+mpsfem=$1 python=$2 case=$3 out=$4 coupling=$5 structure=$6 rho_out=$7 rho_in=$8
+rm -rf "$out"
+"$mpsfem" sweep "$case" --tier ci --no-plots --stability --out "$out" --set "coupling.$coupling.scheme=\"staggered\"" \
+  --vary "structure.$structure.density=$rho_out,$rho_in" > "$out.log" 2>&1 || { tail -30 "$out.log"; echo "FAIL: the sweep exited non-zero"; exit 1; }
+"$python" - "$out" "$rho_out" "$rho_in" <<'PY' || exit 1
+import csv, math, os, sys
+out, rho_out, rho_in = sys.argv[1:4]
+rows = list(csv.DictReader(open(os.path.join(out, "envelope.csv"))))
+if len(rows) != 2:
+    sys.exit(f"FAIL: {len(rows)} variants in envelope.csv, expected 2")
+bad, ok = rows
+if bad["class"] != "unstable" or "oscillates at the step's scale" not in bad["why"]:
+    sys.exit(f"FAIL: CSS at {rho_out} is {bad['class']} ({bad['why'][:300]}), not stopped by the added-mass alarm")
+probes = list(csv.DictReader(open(os.path.join(out, "variant_0", "probes.csv"))))
+if any(not math.isfinite(float(v)) for r in probes for v in r.values()):
+    sys.exit("FAIL: the unstable run wrote a non-finite probe value")
+if ok["class"] != "stable":
+    sys.exit(f"FAIL: CSS at {rho_in} is {ok['class']}: {ok['why'][:300]}")
+print(f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}; "
+      f"at {rho_in} stable ({ok['steps']} steps)")
+PY
