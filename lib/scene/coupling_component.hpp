@@ -43,8 +43,9 @@ struct CouplingComponent {
                                 const Eigen::VectorXd& u_before, const Eigen::VectorXd& u_after, const Eigen::VectorXd& seen) {
     if (seen_displacement.size() != seen.size()) seen_displacement = u_before;  // the first step: at rest before
     if (load_after.size() == u_after.size()) {
-      const Eigen::VectorXd du = (u_after - u_before) - (seen - seen_displacement);
-      interface_energy_error += 0.5 * (load_after.dot(du) + (load_before.size() == du.size() ? load_before.dot(du) : 0.0));
+      const auto du = (u_after - u_before) - (seen - seen_displacement);  // an expression, no temporary
+      const double before = load_before.size() == u_after.size() ? load_before.dot(du) : 0.0;
+      interface_energy_error += 0.5 * (load_after.dot(du) + before);
     }
     seen_displacement = seen;
   }

@@ -199,6 +199,13 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     apply_frame_load(c.structure, s.time() + dt);  // from the state at n: the same in every sub-iteration
   }
   std::vector<double> history;  // |r| / |d - d_n| per sub-iteration
+  // The step is taken after k sub-iterations: their count and residual, and the interface's energy
+  // account (the fluid saw the last trial).
+  const auto take = [&](int k, double residual) {
+    c.subiterations = k;
+    c.subiteration_residual = residual;
+    c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, s.displacements(), trial);
+  };
   for (int k = 1;; ++k) {
     if (k > 1) restore_step_start();
     try {
@@ -246,12 +253,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     // is the fixed point: converged in one sub-iteration (the relative test below would spend 3 on
     // the increment of a free vibration). The interface particles sit at the trial, within one
     // step's motion of the structure, with no fluid near them; the next step moves them.
-    if (k == 1 && c.audit.pressure_magnitude == 0.0 && c.audit.nodal_total.norm() == 0.0) {
-      c.subiterations = 1;
-      c.subiteration_residual = 0.0;
-      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, s.displacements(), trial);
-      return;
-    }
+    if (k == 1 && c.audit.pressure_magnitude == 0.0 && c.audit.nodal_total.norm() == 0.0) return take(1, 0.0);
     // |r| relative to the step's displacement increment, not to |d|: on the gate |d| grows to
     // ~300 increments, and |r| <= 1e-3 |d| was met by the predictor alone (1 sub-iteration from
     // t = 0.03 s on) while the interface force alternated between 0 and 200 N/m (README).
@@ -260,18 +262,10 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     const double residual = (d - trial).norm() / std::max(increment, std::numeric_limits<double>::min());
     history.push_back(residual);
     const double rms = (d - trial).norm() / std::sqrt(static_cast<double>(s.num_nodes()));
-    if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) {
-      c.subiterations = k;
-      c.subiteration_residual = residual;
-      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, d, trial);
-      return;
-    }
+    if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) return take(k, residual);
     if (k == o.max_subiterations && residual <= o.accept_residual) {
-      c.subiterations = k;
-      c.subiteration_residual = residual;
       ++c.unconverged_steps;
-      c.account_interface_energy(structure_n.nodal_external, s.applied_nodal_forces(), structure_n.u, d, trial);
-      return;
+      return take(k, residual);
     }
     if (k == o.max_subiterations) {
       std::ostringstream os;
