@@ -24,7 +24,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "core/state_archive.hpp"
 #include "core/vec.hpp"
 
 namespace mpsfem::coupling {
@@ -67,6 +69,23 @@ public:
        << " %), not decaying: couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for "
           "this scheme and step";
     return os.str();
+  }
+
+  /// The series a restarted run continues from (the last three forces, the window's r_n and
+  /// loads), so that the alarm is raised at the same step as in the uninterrupted run.
+  void archive(StateArchive& a) {
+    std::vector<Vec<dim>> forces(forces_.begin(), forces_.end());
+    std::vector<double> rough(rough_.begin(), rough_.end()), size(size_.begin(), size_.end());
+    a.vecs("alternation/forces", forces);
+    a.doubles("alternation/roughness", rough);
+    a.doubles("alternation/load", size);
+    if (!a.loading()) return;
+    if (forces.size() > 3 || rough.size() != size.size() || static_cast<int>(rough.size()) > window_)
+      throw InputError(a.file(), "alternation", "holds a series that a window of " + std::to_string(window_) +
+                                                    " steps cannot have (another alternation_window?)");
+    forces_.assign(forces.begin(), forces.end());
+    rough_.assign(rough.begin(), rough.end());
+    size_.assign(size.begin(), size.end());
   }
 
 private:

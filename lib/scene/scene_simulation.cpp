@@ -431,6 +431,7 @@ void SceneSimulation<dim>::archive(StateArchive& a, LoopState& loop) {
     a.value("subiteration_residual", c.subiteration_residual);
     a.value("interface_energy_error", c.interface_energy_error);
     a.vector("seen_displacement", c.seen_displacement);
+    c.alternation.archive(a);
   }
   if (accelerator_) {
     StateArchive::Scope s(a, "accelerator");

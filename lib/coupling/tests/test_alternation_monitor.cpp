@@ -1,12 +1,17 @@
 // The run-time alarm for the added-mass instability (coupling/alternation_monitor.hpp) on force
 // series whose answer is known: a period-2 oscillation above and below the limit, the clamped
 // 3-step cycle of hydrostatic_plate with CSS, a resolved oscillation, a single spike, a dry
-// interface.
+// interface; and its series through a restart.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "coupling/alternation_monitor.hpp"
 
 using mpsfem::Vec;
@@ -90,4 +95,55 @@ TEST(AlternationMonitor, MeasuresATwoFacedInterfaceAgainstItsFacesPressureForce)
     if (growing.add(Vec<2>(0.3 + 0.3 * std::pow(1.1, n) * (n % 2 ? -1 : 1), 0.0), 70.0)) grown = n;
   EXPECT_GT(grown, 21);  // once its alternation reaches 20 % of the faces' load
   EXPECT_LT(grown, 80);
+}
+
+namespace {
+// An in-memory StateArchive: what a checkpoint holds, without HDF5 (io/ is not a dependency here).
+class MemoryArchive final : public mpsfem::StateArchive {
+public:
+  bool load = false;
+  bool loading() const override { return load; }
+  const std::string& file() const override { return file_; }
+  void doubles(const std::string& name, std::vector<double>& v) override { io(d_, name, v); }
+  void int64s(const std::string& name, std::vector<std::int64_t>& v) override { io(i_, name, v); }
+  void uint32s(const std::string& name, std::vector<std::uint32_t>& v) override { io(u_, name, v); }
+  void bytes(const std::string& name, std::vector<std::uint8_t>& v) override { io(b_, name, v); }
+
+private:
+  std::string file_ = "memory";
+  std::map<std::string, std::vector<double>> d_;
+  std::map<std::string, std::vector<std::int64_t>> i_;
+  std::map<std::string, std::vector<std::uint32_t>> u_;
+  std::map<std::string, std::vector<std::uint8_t>> b_;
+  template <class T> void io(std::map<std::string, std::vector<T>>& m, const std::string& name, std::vector<T>& v) {
+    if (!load) m[path(name)] = v;
+    else v = m.at(path(name));
+  }
+  [[noreturn]] void size_error(const std::string& name, std::size_t) const override {
+    throw std::runtime_error("size of " + name);
+  }
+};
+}  // namespace
+
+TEST(AlternationMonitor, ARestartedRunRaisesAtTheSameStep) {
+  // the clamped CSS cycle, raised at n = 21 uninterrupted; a checkpoint at n = 12, inside the window
+  const std::vector<double> cycle{0.0, 1.2, 2.7, 0.0, 1.2, 2.2};
+  const auto f = [&](int n) { return Vec<2>(0.0, -19620.0 * cycle[n % cycle.size()]); };
+  AlternationMonitor<2> before(20, 0.2);
+  for (int n = 0; n <= 12; ++n) ASSERT_FALSE(before.add(f(n)));
+  MemoryArchive a;
+  before.archive(a);
+  a.load = true;
+  AlternationMonitor<2> restarted(20, 0.2), fresh(20, 0.2);  // fresh: the restart before this fix
+  restarted.archive(a);
+  int raised = -1, raised_fresh = -1;
+  for (int n = 13; n < 100 && raised < 0; ++n)
+    if (restarted.add(f(n))) raised = n;
+  for (int n = 13; n < 100 && raised_fresh < 0; ++n)
+    if (fresh.add(f(n))) raised_fresh = n;
+  EXPECT_EQ(raised, 21);
+  EXPECT_EQ(raised_fresh, 34);  // a window refilled from the restart: 13 steps late
+  // a stored window longer than this monitor's is refused, naming the archive
+  AlternationMonitor<2> shorter(5, 0.2);
+  EXPECT_THROW(shorter.archive(a), mpsfem::InputError);
 }
