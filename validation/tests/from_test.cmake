@@ -1,39 +1,34 @@
 # cmake -DMPSFEM=<mpsfem> -DCASE=<case dir> -DWORK=<scratch dir> -P from_test.cmake
 # `validate --from`: one real validate of the tiny case, then re-evaluations of its folder, which
-# must run nothing (no run folder in their output, the first run's probes untouched, under half
-# the real validate's wall time: its four runs take ~1.2 s of its ~1.5 s, building them ~0.1 s),
-# follow changed gates, and refuse a folder whose parameters differ.
+# must run nothing (no run folder in their output, the first run's probes untouched, none of the
+# "== run <name>" lines every run prints when it starts), follow changed gates, and refuse a folder
+# whose parameters differ. (Not by wall time: a timed test fails on a loaded machine.)
 file(REMOVE_RECURSE "${WORK}")
 file(WRITE "${WORK}/refs/tiny/curve.csv" "t,y\n0,0\n0.3,0.001\n0.6,0\n")
 
 # validate(<expected exit> <output variable> args...): runs `mpsfem validate CASE`, checks the exit code.
 function(validate expected var)
-  string(TIMESTAMP t0 "%s%f")
   execute_process(COMMAND "${MPSFEM}" validate "${CASE}" --no-plots --reference-dir "${WORK}/refs" ${ARGN}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(TIMESTAMP t1 "%s%f")
-  math(EXPR ms "(${t1} - ${t0}) / 1000")
   if(NOT rc EQUAL expected)
     message(FATAL_ERROR "validate ${ARGN}: expected exit ${expected}, got ${rc}\n${out}\n${err}")
   endif()
   set(${var} "${out}${err}" PARENT_SCOPE)
-  set(${var}_ms ${ms} PARENT_SCOPE)
 endfunction()
 function(expect text regex)
   if(NOT "${text}" MATCHES "${regex}")
     message(FATAL_ERROR "output does not match '${regex}':\n${text}")
   endif()
 endfunction()
-function(expect_fast ms)
-  math(EXPR half "${first_ms} / 2")
-  if(ms GREATER half)
-    message(FATAL_ERROR "--from took ${ms} ms, the real validate ${first_ms} ms: it must not run anything")
+function(expect_nothing_ran text)
+  if("${text}" MATCHES "== run ")
+    message(FATAL_ERROR "--from started a run:\n${text}")
   endif()
 endfunction()
 
 set(first "${WORK}/first")
 validate(0 out --out "${first}")
-set(first_ms ${out_ms})
+expect("${out}" "== run base")  # what expect_nothing_ran looks for: a real validate prints it
 foreach(f base/probes.csv base/parameters.toml base/run.toml "convergence/8 mm/run.toml" soft/run.toml)
   if(NOT EXISTS "${first}/${f}")
     message(FATAL_ERROR "validate wrote no ${first}/${f}")
@@ -43,7 +38,7 @@ file(SHA256 "${first}/base/probes.csv" probes_before)
 
 # A tighter metric gate, then a tighter convergence gate: each flips its pass, nothing runs.
 validate(1 out --from "${first}" --out "${WORK}/tight" --set validation.metrics.period_rel_error.limit=1e-6)
-expect_fast(${out_ms})
+expect_nothing_ran("${out}")
 expect("${out}" "re-evaluated from")
 expect("${out}" "\\| period_rel_error \\| base \\| [^|]+ \\| [^|]+ \\(late\\) \\| <= 1e-06 \\| FAIL \\|")
 expect("${out}" "\\| base \\| 300 \\| 205 \\|")  # the run's summary, from its run.toml
@@ -62,8 +57,7 @@ if(NOT probes_before STREQUAL probes_after)
 endif()
 # The default output is the folder itself; the same gates pass again.
 validate(0 out --from "${first}")
-expect_fast(${out_ms})
-set(fast_ms ${out_ms})
+expect_nothing_ran("${out}")
 
 # A run folder missing: its metrics are not passed, naming it. A single run's folder: the base run.
 file(COPY "${first}/" DESTINATION "${WORK}/partial")
@@ -84,4 +78,4 @@ expect("${out}" "altered/convergence/8 mm/parameters.toml: key 'structure.plate.
 if(EXISTS "${WORK}/refused")
   message(FATAL_ERROR "--from wrote ${WORK}/refused although it refused the folder")
 endif()
-message(STATUS "ok: --from re-evaluates without running (${fast_ms} ms; the real validate ${first_ms} ms)")
+message(STATUS "ok: --from re-evaluates without running")
