@@ -7,6 +7,7 @@ Debian's python3-matplotlib.
 """
 import json
 import sys
+import textwrap
 
 import matplotlib
 
@@ -29,8 +30,10 @@ def draw_figure(fig_spec):
     ax.set_xlabel(fig_spec["x_label"])
     ax.set_ylabel(fig_spec["y_label"])
     ax.grid(True, alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8)
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        # a reference's label is its source, often a sentence: wrapped, so the legend stays inside the axes
+        ax.legend(handles, [textwrap.fill(label, 55) for label in labels], fontsize=7)
     fig.tight_layout()
     fig.savefig(fig_spec["file"])
     plt.close(fig)
