@@ -44,7 +44,11 @@ struct StructureOptions {
   double thickness = 1.0;  ///< 2D: out-of-plane depth [m]; forces and energies are per this depth
   /// Rayleigh damping C = alpha M + beta K0. K0 is the initial (reference-state) stiffness, not
   /// the tangent: C stays a constant matrix, so the damping force C v is linear in v and the
-  /// Newton tangent is exact. (It also damps large rigid rotations slightly: fine for clamped plates.)
+  /// Newton tangent is exact. It is not objective: K0 v is not zero for a finite rotation, and a
+  /// plate bending far (its material points on arcs) moves along K0's stiff membrane directions, so
+  /// beta also damps the large-deflection motion itself: fine for hydrostatic_plate's small
+  /// deflection, wrong for liao_2d's plate (tip 78 mm of 90): beta = 2e-3 s, a first-mode damping
+  /// ratio of 3 % by beta omega_1 / 2, cut its first peak to 31.5 mm (README "Damping").
   double rayleigh_alpha = 0.0;  ///< [1/s]
   double rayleigh_beta = 0.0;   ///< [s]
   Vec<dim> gravity = Vec<dim>::Zero();  ///< body force per unit mass [m/s^2], consistent load
