@@ -48,7 +48,8 @@ struct StructureOptions {
   /// plate bending far (its material points on arcs) moves along K0's stiff membrane directions, so
   /// beta also damps the large-deflection motion itself: fine for hydrostatic_plate's small
   /// deflection, wrong for liao_2d's plate (tip 78 mm of 90): beta = 2e-3 s, a first-mode damping
-  /// ratio of 3 % by beta omega_1 / 2, cut its first peak to 31.5 mm (README "Damping").
+  /// ratio of 3 % by beta omega_1 / 2, cut its first peak to 31.5 mm (cases/liao_2d/README.md,
+  /// "Measured": "Plate damping").
   double rayleigh_alpha = 0.0;  ///< [1/s]
   double rayleigh_beta = 0.0;   ///< [s]
   Vec<dim> gravity = Vec<dim>::Zero();  ///< body force per unit mass [m/s^2], consistent load
