@@ -34,7 +34,7 @@ foreach(case dam_break)
   set_tests_properties(stability.${case} PROPERTIES LABELS acceptance)
 endforeach()
 
-# liao_2d (pending: its ci tier fails the peak-time and halved-step gates, README "Measured"): the
+# liao_2d (pending: its ci tier fails the peak-time gates, README "Measured"): the
 # coupled dam break through the first impact and the plate's first peak (0.31 s at ci), every
 # invariant asserted after every step (no fluid inside the plate, none leaving the tank, PPE and
 # Newton converged, no NaN). To 0.32 s, to keep CI short (~1.5 k steps, minutes on one core); the
@@ -186,6 +186,20 @@ add_test(NAME stability_envelope.hydrostatic_plate
                  "8100 kg/m^3" "0.1 s"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(stability_envelope.hydrostatic_plate PROPERTIES LABELS acceptance TIMEOUT 900)
+
+# The staggered scheme on liao_2d's measured envelope (its README "Stability envelope"), ci tier to
+# 0.45 s: with the case's plate (1161.54 kg/m^3) it runs through the water's first impact and is
+# stopped by the added-mass alarm at 0.359 s, once the plate is wetted over its height (without the
+# alarm its interface account keeps growing); with a plate of 17 700 kg/m^3 (rho_s/rho_f = 17.7, the
+# added-mass estimate's G = 1) it runs to its end with no alarm and the energy criterion passing,
+# through the impact that raised the force's signature alone at every density (session 16). Its
+# accuracy gates do not enter ("stable" or "wrong"). ~6 min on one thread.
+add_test(NAME stability_envelope.liao_2d
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/envelope_css_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/liao_2d ${PROJECT_BINARY_DIR}/stability_envelope_liao_2d
+                 plate plate "1161.54 kg/m^3" "17700 kg/m^3" "stable,wrong"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(stability_envelope.liao_2d PROPERTIES LABELS acceptance TIMEOUT 1200)
 
 # The staggered scheme's measured boundary on sloshing_baffle (its README "Stability envelope"), ci
 # tier, case 1: CSS with a baffle of 4400 kg/m^3 (rho_s/rho_f 4.8) is stopped by the added-mass

@@ -18,7 +18,19 @@
 // |F| and the magnitude of the pressure forces on the interface's faces, sum_j p_j l0_j: on a
 // structure wetted on both faces (a baffle in oil) the net force is a small difference of two large
 // ones, and the fluid's pressure noise alone is many times 20 % of it (sloshing_baffle at rest:
-// ~0.3 N/m net between faces of ~35 N/m each). No fluid or FE dependency (unit tests: the series alone).
+// ~0.3 N/m net between faces of ~35 N/m each).
+// A rough force is the instability only if the structure takes part in it: with an energy limit
+// (the staggered scheme's default, 0.5), the window's steps must also have created, in the
+// interface's energy account, more than that share of the work the load did on the structure,
+// sum |F . du|. The lag of a staggered step creates F . (du_n - du_n-1): for a motion resolved by N
+// steps per period at most 2 sin(pi / N) of its work (0.5 at N = 12.4), for the period-2 mode twice
+// it. Measured (session 17): the unstable staggered runs create 0.56-0.89 of it (hydrostatic_plate,
+// rho_s = 8100 kg/m^3) and 0.34-1.38 (sloshing_baffle, 4400) from their first flagged step; the
+// water's first impact on liao_2d's plate, whose rough force the signature alone flags at every
+// density (1162-35 400 kg/m^3), at most 0.29 (the case's plate is raised later, at 0.359 s and 0.55,
+// once it is wetted over its height: the cases' READMEs, "Stability envelope"). No fluid or FE
+// dependency (unit tests: the series alone).
+#include <array>
 #include <cmath>
 #include <deque>
 #include <optional>
@@ -35,13 +47,21 @@ template <int dim>
 class AlternationMonitor {
 public:
   /// window: steps (>= 2); limit: r_n over the mean |F| [-]; limit <= 0 switches it off.
-  AlternationMonitor(int window, double limit) : window_(window), limit_(limit) {}
+  /// energy_limit: the share of the window's interface work that the step must have created for
+  /// the alarm to be raised [-]; <= 0: the force's signature alone.
+  AlternationMonitor(int window, double limit, double energy_limit = 0)
+      : window_(window), limit_(limit), energy_limit_(energy_limit) {}
 
-  /// The force of the step just taken and the magnitude of the pressure forces on the interface's
-  /// faces (0: take |force|). Returns the diagnostic when the series now shows the signature (then
-  /// on every later call while it persists).
-  std::optional<std::string> add(const Vec<dim>& force, double pressure_magnitude = 0) {
+  /// The force of the step just taken, the magnitude of the pressure forces on the interface's
+  /// faces (0: take |force|), and the interface's energy account so far: the energy the
+  /// partitioned step created and the work the load did on the structure, sum |F . du|
+  /// (CouplingComponent). Returns the diagnostic when the series now shows the signature (then on
+  /// every later call while it persists).
+  std::optional<std::string> add(const Vec<dim>& force, double pressure_magnitude = 0, double energy_created = 0,
+                                 double interface_work = 0) {
     if (limit_ <= 0) return std::nullopt;
+    account_.push_back({energy_created, interface_work});
+    if (static_cast<int>(account_.size()) > window_ + 1) account_.pop_front();
     forces_.push_back(force);
     if (forces_.size() > 3) forces_.pop_front();
     if (forces_.size() < 3) return std::nullopt;
@@ -59,6 +79,12 @@ public:
     double first = 0, second = 0;
     for (int k = 0; k < window_; ++k) (2 * k < window_ ? first : second) += rough_[k];
     if (second < 0.8 * first) return std::nullopt;  // decaying (equal halves for an even window)
+    // The energy the window's steps created at the interface, over the work its load did: an
+    // oscillation the structure takes part in pumps energy; a rough force on a structure whose
+    // response stays smooth (a heavy plate under an impact's pressure noise) does not.
+    const double work = account_.back()[1] - account_.front()[1];
+    const double created = work > 0 ? (account_.back()[0] - account_.front()[0]) / work : 0.0;
+    if (energy_limit_ > 0 && !(created > energy_limit_)) return std::nullopt;
     std::ostringstream os;
     os << "the interface force oscillates at the step's scale (the added-mass instability of a partitioned "
           "step): on "
@@ -66,7 +92,11 @@ public:
        << 100 * limit_ << " % of the mean load " << mean_force << (dim == 2 ? " N/m" : " N")
        << " (the larger of |F| and the faces' pressure force; mean "
        << 100 * mean_rough / mean_force
-       << " %), not decaying: couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for "
+       << " %), not decaying";
+    if (energy_limit_ > 0)
+      os << ", and the step created " << 100 * created << " % of the window's interface work as energy (limit "
+         << 100 * energy_limit_ << " %)";
+    os << ": couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for "
           "this scheme and step";
     return os.str();
   }
@@ -79,20 +109,28 @@ public:
     a.vecs("alternation/forces", forces);
     a.doubles("alternation/roughness", rough);
     a.doubles("alternation/load", size);
+    std::vector<double> created, work;
+    for (const auto& e : account_) created.push_back(e[0]), work.push_back(e[1]);
+    a.doubles("alternation/energy_created", created);
+    a.doubles("alternation/interface_work", work);
     if (!a.loading()) return;
-    if (forces.size() > 3 || rough.size() != size.size() || static_cast<int>(rough.size()) > window_)
+    if (forces.size() > 3 || rough.size() != size.size() || static_cast<int>(rough.size()) > window_ ||
+        created.size() != work.size() || static_cast<int>(created.size()) > window_ + 1)
       throw InputError(a.file(), "alternation", "holds a series that a window of " + std::to_string(window_) +
                                                     " steps cannot have (another alternation_window?)");
     forces_.assign(forces.begin(), forces.end());
     rough_.assign(rough.begin(), rough.end());
     size_.assign(size.begin(), size.end());
+    account_.clear();
+    for (std::size_t k = 0; k < created.size(); ++k) account_.push_back({created[k], work[k]});
   }
 
 private:
   int window_;
-  double limit_;
-  std::deque<Vec<dim>> forces_;      // the last three
-  std::deque<double> rough_, size_;  // r_n and |F_n| over the window
+  double limit_, energy_limit_;
+  std::deque<Vec<dim>> forces_;                   // the last three
+  std::deque<double> rough_, size_;               // r_n and |F_n| over the window
+  std::deque<std::array<double, 2>> account_;     // (energy created, interface work) after each step, window + 1
 };
 
 }  // namespace mpsfem::coupling

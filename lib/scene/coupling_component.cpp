@@ -73,11 +73,15 @@ CouplingComponent<dim> read_coupling(Section c, const std::string& name, std::ve
   // Off for the sub-iterated schemes: their step converges to the interface fixed point or stops
   // (max_subiterations), which is their stability test; and their converged force is rough at a
   // first contact (liao_2d at the impact, 0.25 s: a few particles touching, 10 of 20 steps above
-  // 20 % of a small mean), which is not an instability. 0 switches it off.
+  // 20 % of a small mean), which is not an instability. 0 switches it off. And (alternation_energy_limit,
+  // 0.5) the window's steps must have created more than half the load's work on the structure as
+  // energy: a structure that takes part in the oscillation; the impact's rough force on a plate
+  // whose response stays smooth creates <= 0.29 of it (the monitor's header).
   const bool staggered = out.subiteration.scheme == coupling::CouplingScheme::staggered;
   out.alternation = coupling::AlternationMonitor<dim>(
       static_cast<int>(c.integer("alternation_window", 20, Range::closed(2, 100000))),
-      c.quantity("alternation_limit", "1", staggered ? 0.2 : 0.0, Range::non_negative()));
+      c.quantity("alternation_limit", "1", staggered ? 0.2 : 0.0, Range::non_negative()),
+      c.quantity("alternation_energy_limit", "1", staggered ? 0.5 : 0.0, Range::non_negative()));
   out.interface = std::make_unique<coupling::FluidStructureInterface<dim>>(s, group, o);
   out.interface->attach(fluid, name);
   return out;

@@ -35,6 +35,9 @@ struct CouplingComponent {
   /// staggered, the previous step's du; sub-iterated, the converged trial's move, du to the
   /// tolerance. Zero for a strongly coupled step; an added-mass instability makes it grow.
   double interface_energy_error = 0;
+  /// The work the interface load did on the structure so far, step by step in magnitude,
+  /// sum |F . du| [J, per unit depth in 2D]: the scale of the account (the alarm's energy share).
+  double interface_work = 0;
   Eigen::VectorXd seen_displacement;  // the structure displacement at which the fluid last saw the interface
 
   /// A structure step's share: its loads before (F_n) and after (F_n+1), its displacement before
@@ -46,6 +49,9 @@ struct CouplingComponent {
       const auto du = (u_after - u_before) - (seen - seen_displacement);  // an expression, no temporary
       const double before = load_before.size() == u_after.size() ? load_before.dot(du) : 0.0;
       interface_energy_error += 0.5 * (load_after.dot(du) + before);
+      const auto moved = u_after - u_before;
+      const double before_moved = load_before.size() == u_after.size() ? load_before.dot(moved) : 0.0;
+      interface_work += std::abs(0.5 * (load_after.dot(moved) + before_moved));
     }
     seen_displacement = seen;
   }

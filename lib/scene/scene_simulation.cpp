@@ -288,7 +288,7 @@ template <int dim>
 void SceneSimulation<dim>::check_invariants(long step, double t) {
   // the staggered scheme's added-mass alarm (coupling/alternation_monitor.hpp), then the scene's checks
   for (auto& c : couplings_)
-    if (auto what = c.alternation.add(c.audit.nodal_total, c.audit.pressure_magnitude))
+    if (auto what = c.alternation.add(c.audit.nodal_total, c.audit.pressure_magnitude, c.interface_energy_error, c.interface_work))
       throw NumericalError("coupling '" + c.name + "' at step " + std::to_string(step) + " (t = " + std::to_string(t) +
                            " s): " + *what);
   if (checks_.empty()) return;
@@ -430,6 +430,7 @@ void SceneSimulation<dim>::archive(StateArchive& a, LoopState& loop) {
     a.value("subiterations", c.subiterations);
     a.value("subiteration_residual", c.subiteration_residual);
     a.value("interface_energy_error", c.interface_energy_error);
+    a.value("interface_work", c.interface_work);
     a.vector("seen_displacement", c.seen_displacement);
     c.alternation.archive(a);
   }

@@ -66,6 +66,22 @@ TEST(AlternationMonitor, KeepsQuietForADecayingRingButRaisesAGrowingOne) {
   EXPECT_EQ(first_alarm(growing, [](int n) { return 1.0 + 0.3 * std::pow(1.03, n) * (n % 2 ? -1 : 1); }, 40), 21);
 }
 
+TEST(AlternationMonitor, WithAnEnergyLimitRaisesOnlyWhatThePartitionedStepPumps) {
+  // the period-2 force of the first test; cumulative interface work 1 J per step, and the step's
+  // created energy a share of it: 0.8 is raised when the window is full, 0.3 (and none) is not
+  const auto f = [](int n) { return Vec<2>(0.0, -19620.0 * (1 + 0.3 * (n % 2 ? -1 : 1))); };
+  for (const double share : {0.8, 0.3, 0.0}) {
+    AlternationMonitor<2> m(20, 0.2, 0.5);
+    int raised = -1;
+    for (int n = 0; n < 200 && raised < 0; ++n)
+      if (m.add(f(n), 0.0, share * n, 1.0 * n)) raised = n;
+    EXPECT_EQ(raised, share > 0.5 ? 21 : -1) << "created share " << share;
+  }
+  // a structure that does not move (no interface work): nothing pumped, quiet
+  AlternationMonitor<2> still(20, 0.2, 0.5);
+  EXPECT_EQ(first_alarm(still, [](int n) { return 1.0 + 0.9 * (n % 2 ? -1 : 1); }, 100), -1);
+}
+
 TEST(AlternationMonitor, KeepsQuietForADryInterface) {
   AlternationMonitor<2> m(20, 0.2);
   EXPECT_EQ(first_alarm(m, [](int) { return 0.0; }, 100), -1);
@@ -143,6 +159,17 @@ TEST(AlternationMonitor, ARestartedRunRaisesAtTheSameStep) {
     if (fresh.add(f(n))) raised_fresh = n;
   EXPECT_EQ(raised, 21);
   EXPECT_EQ(raised_fresh, 34);  // a window refilled from the restart: 13 steps late
+  // with the energy share: the account's window is in the archive too (created 0.8 of the work)
+  AlternationMonitor<2> energy_before(20, 0.2, 0.5), energy_restarted(20, 0.2, 0.5);
+  for (int n = 0; n <= 12; ++n) ASSERT_FALSE(energy_before.add(f(n), 0.0, 0.8 * n, n));
+  MemoryArchive e;
+  energy_before.archive(e);
+  e.load = true;
+  energy_restarted.archive(e);
+  int raised_energy = -1;
+  for (int n = 13; n < 100 && raised_energy < 0; ++n)
+    if (energy_restarted.add(f(n), 0.0, 0.8 * n, n)) raised_energy = n;
+  EXPECT_EQ(raised_energy, 21);
   // a stored window longer than this monitor's is refused, naming the archive
   AlternationMonitor<2> shorter(5, 0.2);
   EXPECT_THROW(shorter.archive(a), mpsfem::InputError);

@@ -57,6 +57,41 @@ TEST(InterfaceEnergy, TheStaggeredLagFeedsTheAddedMassInstability) {
   }
 }
 
+// The added-mass alarm (coupling/alternation_monitor.hpp) on the account: a force that alternates
+// step to step is the instability only if the structure takes part in it and the lag pumps energy.
+// An unstable staggered oscillator (m_a = 1.1 m_s) is raised once its growing period-2 mode carries
+// the motion: the mode's move alternates, the fluid saw the last one, and the step creates up to
+// twice the work (1.9 here from step ~90; 0.01-0.3 while the start-up's smooth swing dominates). A
+// structure under an impact's pressure noise (the load alternating by +-30 % step to step, no
+// added mass) keeps a smooth response, creates next to none (|share| <= 0.18), and is not flagged,
+// though its force alone shows the signature from the first full window.
+TEST(InterfaceEnergy, TheAlarmTellsTheInstabilityFromARoughLoadOnASmoothResponse) {
+  const auto first_alarm = [](StaggeredOscillator& o, double energy_limit, bool noisy) {
+    coupling::AlternationMonitor<2> m(20, 0.2, energy_limit);
+    for (int n = 0; n < 300; ++n) {
+      if (noisy) o.p0 = -1.0 * (1 + 0.3 * (n % 2 ? -1 : 1));
+      o.step();
+      if (m.add(Vec<2>(0.0, o.F), 0.0, o.c.interface_energy_error, o.c.interface_work)) return n;
+    }
+    return -1;
+  };
+  StaggeredOscillator unstable;
+  unstable.m_a = 1.1 * unstable.m_s;  // a gain of 1.1 a step: faster growth saturates a real run's clamp
+  const int raised = first_alarm(unstable, 0.5, false);
+  EXPECT_GE(raised, 21);  // not before its window is full
+  EXPECT_LT(raised, 100);  // share 0.44 at step 84, 1.25 at step 92
+  StaggeredOscillator noise, noise_force_only;
+  EXPECT_EQ(first_alarm(noise, 0.5, true), -1) << "a rough load on a smooth response was flagged";
+  EXPECT_EQ(first_alarm(noise_force_only, 0.0, true), 21) << "the force alone should show the signature";
+}
+
+TEST(InterfaceEnergy, TheInterfaceWorkIsTheLoadsWorkOnTheStructureInMagnitude) {
+  CouplingComponent<2> c;  // Newmark's load average times the structure's own move, summed in magnitude
+  c.account_interface_energy(one(-100.0), one(-200.0), one(0.0), one(-1e-4), one(0.0));
+  c.account_interface_energy(one(-200.0), one(-100.0), one(-1e-4), one(0.0), one(-1e-4));
+  EXPECT_DOUBLE_EQ(c.interface_work, 2 * 150.0 * 1e-4);
+}
+
 TEST(InterfaceEnergy, TheFirstStepStartsFromRest) {
   // before any step the fluid saw the structure at its initial displacement: a first staggered
   // step under a suddenly applied load F creates F du / 2 (Newmark's average of 0 and F)
