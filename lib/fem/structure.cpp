@@ -226,12 +226,20 @@ void Structure<dim>::ensure_system() {
 
 template <int dim>
 void Structure<dim>::element_kernel(int e, const Eigen::VectorXd& u, Eigen::VectorXd& fe, Eigen::MatrixXd* Ke,
-                                    double t) const {
+                                    double t, const Eigen::VectorXd* v, double dv_du) const {
   const ElementData& el = elements_[e];
   const auto& conn = mesh_.element_nodes[e];
   const int nn = static_cast<int>(conn.size()), nd = dim * nn;
   Gradients Ue(nn, dim);
   for (int i = 0; i < nn; ++i) Ue.row(i) = u.template segment<dim>(dim * conn[i]).transpose();
+  const double tau = v ? options_.kelvin_voigt_time : 0.0;
+  Gradients Ve;
+  if (tau > 0) {
+    Ve.resize(nn, dim);
+    for (int i = 0; i < nn; ++i) Ve.row(i) = v->template segment<dim>(dim * conn[i]).transpose();
+  }
+  // The material part of the tangent: dS/dE, and tau dv/du more through the strain rate.
+  const double material = 1 + tau * dv_du;
   fe.setZero(nd);
   if (Ke) Ke->setZero(nd, nd);
   for (int q = 0; q < static_cast<int>(el.dV.size()); ++q) {
@@ -242,20 +250,28 @@ void Structure<dim>::element_kernel(int e, const Eigen::VectorXd& u, Eigen::Vect
       throw InvertedElement("fem: t = " + fmt(t) + ": " + element_name(e) + ", integration point " +
                             std::to_string(q) + ": det F = " + fmt(mp.J) + " (inverted element or non-finite state)");
     const double dV = el.dV[q];
+    Mat<dim> S = mp.S;
+    if (tau > 0) {  // Kelvin-Voigt: S += tau C : dE/dt, dE/dt = sym(F^T dF/dt)
+      const Mat<dim> Fdot = Ve.transpose() * G;
+      const Mat<dim> Edot = 0.5 * (F.transpose() * Fdot + Fdot.transpose() * F);
+      S += tau * (lambda_ * Edot.trace() * Mat<dim>::Identity() + 2 * mu_ * Edot);
+    }
+    const Mat<dim> P = tau > 0 ? Mat<dim>(F * S) : mp.P;
     // f_I = P dN_I/dX (TL internal force, the virtual work of P on grad(delta u))
-    for (int I = 0; I < nn; ++I) fe.template segment<dim>(dim * I) += dV * (mp.P * G.row(I).transpose());
+    for (int I = 0; I < nn; ++I) fe.template segment<dim>(dim * I) += dV * (P * G.row(I).transpose());
     if (!Ke) continue;
     // Material part with C_ABCD = lambda d_AB d_CD + mu (d_AC d_BD + d_AD d_BC) contracted with
     // F_iA dN_I,B and F_kC dN_J,D, plus the geometric part d_ik dN_I . S dN_J (eq. 20).
     // Fixed-size dim x dim blocks: the dynamic-size products were the assembly's bottleneck.
     const Gradients g = G * F.transpose();  // g_Ii = (F dN_I)_i
-    const Gradients GS = G * mp.S;
-    const Mat<dim> muFFt = mu_ * F * F.transpose();
+    const Gradients GS = G * S;
+    const double lm = material * lambda_, mm = material * mu_;
+    const Mat<dim> muFFt = mm * F * F.transpose();
     for (int J = 0; J < nn; ++J) {
       const Vec<dim> gJ = g.row(J).transpose(), GJ = G.row(J).transpose();
       for (int I = 0; I <= J; ++I) {
         const Vec<dim> gI = g.row(I).transpose();
-        Mat<dim> block = lambda_ * gI * gJ.transpose() + mu_ * gJ * gI.transpose() + G.row(I).dot(GJ) * muFFt;
+        Mat<dim> block = lm * gI * gJ.transpose() + mm * gJ * gI.transpose() + G.row(I).dot(GJ) * muFFt;
         block.diagonal().array() += GS.row(I).dot(GJ);
         Ke->template block<dim, dim>(dim * I, dim * J) += dV * block;
       }
@@ -268,7 +284,8 @@ void Structure<dim>::element_kernel(int e, const Eigen::VectorXd& u, Eigen::Vect
 }
 
 template <int dim>
-void Structure<dim>::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, std::vector<double>* K, double t) const {
+void Structure<dim>::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, std::vector<double>* K, double t,
+                              const Eigen::VectorXd* v, double dv_du) const {
   const int ne = mesh_.num_elements();
   fe_buffer_.resize(ne);
   if (K) Ke_buffer_.resize(ne);
@@ -281,7 +298,7 @@ void Structure<dim>::assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, s
 #endif
   for (int e = 0; e < ne; ++e) {
     try {
-      element_kernel(e, u, fe_buffer_[e], K ? &Ke_buffer_[e] : nullptr, t);
+      element_kernel(e, u, fe_buffer_[e], K ? &Ke_buffer_[e] : nullptr, t, v, dv_du);
     } catch (const std::exception& ex) {
 #ifdef _OPENMP
 #pragma omp critical(fem_assembly_error)
@@ -326,9 +343,9 @@ void Structure<dim>::set_initial_velocity(const VectorField& v0) {
     for (int d = 0; d < dim; ++d)
       if (!fixed_[dim * n + d]) v_[dim * n + d] = v[d];
   }
-  // Consistent initial acceleration: M a0 = f_ext - f_int(u0) - C v0 on the free dofs.
+  // Consistent initial acceleration: M a0 = f_ext - f_int(u0, v0) - C v0 on the free dofs.
   Eigen::VectorXd fint;
-  assemble(u_, fint, nullptr, time_);
+  assemble(u_, fint, nullptr, time_, &v_);
   const Eigen::VectorXd vf = gather_free(v_);
   const Eigen::VectorXd rhs = gather_free(external_force() - fint) -
                               options_.rayleigh_alpha * (M_ * vf) - options_.rayleigh_beta * (K0_ * vf);
@@ -481,7 +498,7 @@ StepReport Structure<dim>::step_from(double dt, const Eigen::VectorXd* start) {
     // kept while it still contracts the residual >= 10x per iteration.
     const bool new_tangent = !options_.reuse_tangent || s.factored_dt < 0 || slow;
     try {
-      assemble(u, fint, new_tangent ? &kt : nullptr, t_new);
+      assemble(u, fint, new_tangent ? &kt : nullptr, t_new, &v, a1);  // a1 = dv/du (eq. 29 with 28)
     } catch (const InvertedElement&) {
       if (it > 0 || predictor == 2) throw;
       u = ++predictor == 1 ? Eigen::VectorXd(un + dt * vn) : un;

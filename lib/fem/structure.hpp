@@ -49,9 +49,19 @@ struct StructureOptions {
   /// beta also damps the large-deflection motion itself: fine for hydrostatic_plate's small
   /// deflection, wrong for liao_2d's plate (tip 78 mm of 90): beta = 2e-3 s, a first-mode damping
   /// ratio of 3 % by beta omega_1 / 2, cut its first peak to 31.5 mm (cases/liao_2d/README.md,
-  /// "Measured": "Plate damping").
+  /// "Measured": "Plate damping"). kelvin_voigt_time is the objective alternative (below). A free
+  /// plate spun rigidly by 34 degrees loses all its energy to beta = 1.6 ms and 5e-5 of it to
+  /// tau = 1.6 ms (test FemKelvinVoigt.ARigidSpinKeepsItsEnergy).
   double rayleigh_alpha = 0.0;  ///< [1/s]
   double rayleigh_beta = 0.0;   ///< [s]
+  /// Kelvin-Voigt material damping, objective under large rotation: the second Piola-Kirchhoff
+  /// stress gains tau C : dE/dt, with C the material's elasticity tensor and dE/dt = sym(F^T dF/dt)
+  /// the rate of Green-Lagrange strain, which is zero for any rigid motion (a rigidly spinning
+  /// body keeps its energy). In the linear regime it is beta = tau stiffness-proportional
+  /// damping: mode k is damped by zeta_k = tau omega_k / 2. The Newton tangent carries the rate's
+  /// dependence on u through Newmark's dv/du = gamma / (beta dt) in its material part; the term
+  /// dF^T dF/dt is left out (linear, not quadratic, convergence where it matters).
+  double kelvin_voigt_time = 0.0;  ///< tau [s]
   Vec<dim> gravity = Vec<dim>::Zero();  ///< body force per unit mass [m/s^2], consistent load
   double newmark_beta = 0.25, newmark_gamma = 0.5;  ///< average acceleration: unconditionally stable
   /// Newton converges when ||R||_2 <= residual_tolerance * F, F = the largest of ||f_int|| (all
@@ -214,9 +224,12 @@ private:
   void set_up_elements();
   void ensure_system();
   // t: the time the state belongs to, for error messages.
-  void element_kernel(int e, const Eigen::VectorXd& u, Eigen::VectorXd& fe, Eigen::MatrixXd* Ke, double t) const;
+  /// v (with dv_du, Newmark's dv/du): nodal velocities for the Kelvin-Voigt stress; nullptr: elastic only.
+  void element_kernel(int e, const Eigen::VectorXd& u, Eigen::VectorXd& fe, Eigen::MatrixXd* Ke, double t,
+                      const Eigen::VectorXd* v = nullptr, double dv_du = 0) const;
   // f_int on all dofs and, if K != nullptr, the tangent's values on the free-dof pattern.
-  void assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, std::vector<double>* K, double t) const;
+  void assemble(const Eigen::VectorXd& u, Eigen::VectorXd& fint, std::vector<double>* K, double t,
+                const Eigen::VectorXd* v = nullptr, double dv_du = 0) const;
   Eigen::VectorXd gather_free(const Eigen::VectorXd& full) const;
   std::string element_name(int e) const;
 

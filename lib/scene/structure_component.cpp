@@ -74,6 +74,7 @@ StructureComponent<dim> read_structure(Section s, const std::string& name, const
   }
   o.rayleigh_alpha = s.quantity("rayleigh_alpha", "1/s", 0.0, Range::non_negative());
   o.rayleigh_beta = s.quantity("rayleigh_beta", "s", 0.0, Range::non_negative());
+  o.kelvin_voigt_time = s.quantity("kelvin_voigt_time", "s", 0.0, Range::non_negative());
   c.self_weight = s.flag("self_weight", false);
   o.gravity = c.self_weight ? gravity : Vec<dim>::Zero();
   o.newmark_beta = s.quantity("newmark_beta", "1", 0.25, Range{0.0, 0.5, false, true});

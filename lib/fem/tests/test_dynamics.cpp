@@ -237,3 +237,56 @@ TEST(FemNewmark, StepFromANearbyStartConvergesToTheSameStateInFewerIterations) {
   EXPECT_LT((a - b).norm() / a.norm(), 1e-6);
   EXPECT_THROW(s.step(dt, Eigen::VectorXd::Zero(3)), std::invalid_argument);
 }
+
+// Kelvin-Voigt material damping (StructureOptions::kelvin_voigt_time): in the linear regime the
+// same as stiffness-proportional Rayleigh damping with beta = tau; under a finite rigid rotation it
+// dissipates nothing, where Rayleigh's beta K0 v brakes the spin (K0 is the undeformed stiffness).
+TEST(FemKelvinVoigt, IsStiffnessProportionalDampingInTheLinearRegime) {
+  const StVenantKirchhoff mat{2.0e6, 0.4, 1000.0};
+  const CantileverReference ref(mat, 0.2, 0.02, 1e-5);  // tip amplitude ~ 0.03 mm: linear regime
+  const double tau = 2 * 0.02 / (2 * M_PI / 0.2546);    // zeta_1 = tau omega_1 / 2 = 2 %
+  double energy[2];
+  for (int kv = 0; kv < 2; ++kv) {
+    StructureOptions<2> so;
+    (kv ? so.kelvin_voigt_time : so.rayleigh_beta) = tau;
+    Structure<2> s = plate(0.01, 2, mat, so);
+    s.set_initial_velocity([&](const Vec2& X) -> Vec2 { return Vec2(0.0, ref.initial_velocity(X.x())); });
+    const double e0 = s.kinetic_energy() + s.strain_energy();
+    for (int n = 0; n < 509; ++n) s.step(1e-3);  // two periods
+    energy[kv] = (s.kinetic_energy() + s.strain_energy()) / e0;
+  }
+  std::printf("[fem kelvin-voigt] E/E0 after two periods: Rayleigh beta = tau %.5f, Kelvin-Voigt %.5f, exp(-2 zeta omega t) %.5f\n",
+              energy[0], energy[1], std::exp(-2 * 0.02 * 2 * M_PI / 0.2546 * 0.509));
+  // the two differ by the geometric nonlinearity (strain ~1e-5) and the Newton tolerance
+  EXPECT_NEAR(energy[1] / energy[0], 1.0, 1e-4);
+  // and it damps: zeta = 2 % takes ~40 % of the energy in two periods (higher modes more)
+  EXPECT_LT(energy[1], 0.7);
+}
+
+TEST(FemKelvinVoigt, ARigidSpinKeepsItsEnergy) {
+  const StVenantKirchhoff mat{2.0e6, 0.4, 1000.0};
+  const double tau = 1.6e-3, omega = 5.0;  // [s], [rad/s]: 0.6 rad (34 degrees) in 0.12 s
+  double loss[3];                          // undamped, Rayleigh beta = tau, Kelvin-Voigt tau
+  for (int kind = 0; kind < 3; ++kind) {
+    StructureOptions<2> so;
+    if (kind == 1) so.rayleigh_beta = tau;
+    if (kind == 2) so.kelvin_voigt_time = tau;
+    // Rayleigh brakes the spin: its forces fall to ~1e-4 N, and Newton's round-off floor (2.5e-10 N)
+    // is above 1e-8 of them. 1e-4 is ample for a loss measured against 5 %.
+    if (kind == 1) so.residual_tolerance = 1e-4;
+    MeshOptions mo;
+    mo.element_size = 0.01;
+    mo.order = 2;
+    Structure<2> s(mesh_from_geo<2>(test::plate_geo, mo), mat, so);  // no clamp: a free body
+    s.set_initial_velocity([&](const Vec2& X) -> Vec2 { return Vec2(-omega * X.y(), omega * (X.x() - 0.1)); });
+    const double e0 = s.kinetic_energy() + s.strain_energy();
+    for (int n = 0; n < 120; ++n) s.step(1e-3);
+    loss[kind] = 1 - (s.kinetic_energy() + s.strain_energy()) / e0;
+  }
+  std::printf("[fem kelvin-voigt] energy lost by a free plate spun 34 degrees: undamped %.2e, Rayleigh %.3f, Kelvin-Voigt %.2e\n",
+              loss[0], loss[1], loss[2]);
+  EXPECT_GT(loss[1], 0.05);  // Rayleigh's K0 sees the rotated velocity field as a strain rate
+  // Kelvin-Voigt: only the stretch the sudden spin rings up (strain ~ rho omega^2 L^2 / E ~ 1e-4) is a
+  // rate, and damping it is right
+  EXPECT_LT(std::abs(loss[2] - loss[0]), 1e-4);
+}
