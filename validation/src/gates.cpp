@@ -132,6 +132,20 @@ MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Refere
     res.missing = "no probe named '" + m.probe + "' in this run";
     return res;
   }
+  // A window the run does not reach is not measured (a run cut short by --set time.end would
+  // otherwise score its RMSE over the part it has).
+  if (probe->t.size() >= 2) {
+    const double dt = probe->t.back() - probe->t[probe->t.size() - 2];
+    const bool before_start = probe->t.back() < m.t_start;
+    if (before_start || (m.t_end < 1e299 && probe->t.back() + 1.5 * dt < m.t_end)) {
+      std::ostringstream os;
+      os << "the run ends at t = " << probe->t.back() << " s, before the window's "
+         << (before_start ? "start " : "end ") << (before_start ? m.t_start : m.t_end) << " s";
+      res.missing = os.str();
+      res.window_not_reached = !run.failed;
+      return res;
+    }
+  }
   const TimeSeries d = probe->window(m.t_start, m.t_end);
   if (d.size() < 2) {
     res.missing = "fewer than two samples of '" + m.probe + "' in the window";
@@ -142,17 +156,6 @@ MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Refere
       res.missing = r->missing;
       return res;
     }
-  // A window the run does not reach is not measured (a run cut short by --set time.end would
-  // otherwise score its RMSE over the part it has).
-  if (m.t_end < 1e299 && probe->t.size() >= 2) {
-    const double dt = probe->t.back() - probe->t[probe->t.size() - 2];
-    if (probe->t.back() + 1.5 * dt < m.t_end) {
-      std::ostringstream os;
-      os << "the run ends at t = " << probe->t.back() << " s, before the window's end " << m.t_end << " s";
-      res.missing = os.str();
-      return res;
-    }
-  }
   compute(m, d, ref, upper, run.steps, res);
   // the relative errors: |measured - reference| / |reference|
   if (std::isfinite(res.reference_value)) res.value = std::abs(res.measured - res.reference_value) / std::abs(res.reference_value);

@@ -40,6 +40,9 @@ struct MetricResult {
   std::optional<double> limit;
   std::optional<std::pair<double, double>> range;
   bool pass = false;
+  /// The run ended (without failing) before the metric's window did: not measured, and not a
+  /// measurement that failed (sweep --stability keeps such a run's class, listing the metric).
+  bool window_not_reached = false;
 };
 
 /// The metric `m` of one run. `probe`: the run's series named m.probe (nullptr: the run has no such

@@ -1148,12 +1148,14 @@ int sweep(const SweepOptions& so) {
     md << "| " << r.label << " | " << r.result.size.structure_nodes << " | " << r.result.size.fluid_particles << " | "
        << r.result.steps << " | " << fmt(r.result.wall_time_s) << " |";
     toml::table pt{{"label", r.label}, {"wall_time_s", r.result.wall_time_s}};
-    std::string failing_gates, failing_criteria;  // of a finished run (--stability): accuracy, stability
+    // of a finished run (--stability): accuracy gates failing, stability criteria failing, and the
+    // accuracy gates whose window lies beyond the run's end (not measured: they do not make it wrong)
+    std::string failing_gates, failing_criteria, not_measured;
     for (const auto* m : metrics) {
       const auto e = evaluate_one(*m, r, refs);
       if ((m->limit || m->range) && !e.pass) {
-        auto& list = m->stability ? failing_criteria : failing_gates;
-        list += (list.empty() ? "" : ", ") + m->name + " = " + fmt(e.value);
+        auto& list = m->stability ? failing_criteria : e.window_not_reached ? not_measured : failing_gates;
+        list += (list.empty() ? "" : ", ") + m->name + (e.window_not_reached ? "" : " = " + fmt(e.value));
       }
       csv << "," << std::setprecision(10) << e.value;
       md << " " << fmt(e.value) << " |";
@@ -1173,6 +1175,10 @@ int sweep(const SweepOptions& so) {
       const bool unstable = r.failed || !failing_criteria.empty();
       const std::string cls = unstable ? "unstable" : failing_gates.empty() ? "stable" : "wrong";
       std::string why = r.failed ? r.result.failure : unstable ? failing_criteria : failing_gates;
+      if (!unstable && !not_measured.empty()) {
+        if (!why.empty()) why += "; ";
+        why += "not measured (the run ends before their window): " + not_measured;
+      }
       if (why.size() > 400) why = why.substr(0, 400) + " ...";
       const double solves = r.result.steps > 0 ? static_cast<double>(r.result.fluid_solves) / r.result.steps : std::nan("");
       std::string cell = why;  // a Markdown cell: no pipes, no newlines

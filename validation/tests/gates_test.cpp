@@ -245,8 +245,24 @@ TEST(ValidationGates, AWindowTheRunDoesNotReachIsNotMeasured) {
   const auto r = evaluate(m, &hat, {}, {});
   EXPECT_FALSE(r.pass);
   EXPECT_NE(r.missing.find("before the window's end"), std::string::npos);
+  EXPECT_TRUE(r.window_not_reached);  // not measured: sweep --stability does not class it wrong
+  // a window that starts after the run's end (no sample in it): not reached either, not "fewer
+  // than two samples"
+  m.t_start = 6.0;
+  const auto later = evaluate(m, &hat, {}, {});
+  EXPECT_TRUE(later.window_not_reached);
+  EXPECT_NE(later.missing.find("before the window's start"), std::string::npos);
+  m.t_end = 1e300;  // open-ended, from after the run's end
+  EXPECT_TRUE(evaluate(m, &hat, {}, {}).window_not_reached);
+  // a run that stopped numerically before the window: a failure, not an unmeasured window
+  RunStatus stopped;
+  stopped.failed = true;
+  EXPECT_FALSE(evaluate(m, &hat, {}, stopped).window_not_reached);
+  m.t_start = 0.0;
   m.t_end = 4.0;
-  EXPECT_TRUE(evaluate(m, &hat, {}, {}).pass);
+  const auto inside = evaluate(m, &hat, {}, {});
+  EXPECT_TRUE(inside.pass);
+  EXPECT_FALSE(inside.window_not_reached);
 }
 
 TEST(ValidationGates, FirstCrossingTimeAndTailGrowth) {
