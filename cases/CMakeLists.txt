@@ -211,3 +211,14 @@ add_test(NAME stability_envelope.sloshing_baffle
                  baffle baffle "4400 kg/m^3" "8800 kg/m^3"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(stability_envelope.sloshing_baffle PROPERTIES LABELS acceptance TIMEOUT 900)
+
+# Scheduling: ctest -j2 starts the tests of highest COST first. A fresh clone has no timings of its
+# own (Testing/Temporary/CTestCostData.txt), so the longest acceptance tests carry the seconds they
+# took in session 17's fresh-clone CI (two at a time): started last, stability_envelope.liao_2d
+# alone set the end of that run (ctest 1 517 s against ~1 360 s of work per core).
+set_tests_properties(ci.sloshing_baffle PROPERTIES COST 660)
+set_tests_properties(fuzz.inputs PROPERTIES COST 420)
+set_tests_properties(stability_envelope.liao_2d PROPERTIES COST 400)
+set_tests_properties(ci.antoci_gate PROPERTIES COST 300)
+set_tests_properties(stability.liao_2d PROPERTIES COST 230)
+set_tests_properties(ci.free_sloshing PROPERTIES COST 160)

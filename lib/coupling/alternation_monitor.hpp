@@ -28,8 +28,11 @@
 // rho_s = 8100 kg/m^3) and 0.34-1.38 (sloshing_baffle, 4400) from their first flagged step; the
 // water's first impact on liao_2d's plate, whose rough force the signature alone flags at every
 // density (1162-35 400 kg/m^3), at most 0.29 (the case's plate is raised later, at 0.359 s and 0.55,
-// once it is wetted over its height: the cases' READMEs, "Stability envelope"). No fluid or FE
-// dependency (unit tests: the series alone).
+// once it is wetted over its height: the cases' READMEs, "Stability envelope"). A known gap: a
+// linear instability growing by 1.45x a step or faster is not raised before it saturates (the
+// window's newest steps dominate its mean load; a series 1 + 0.01 (-g)^n is raised at steps 23-42
+// for g = 1.1-1.4, not within 60 for g >= 1.45); such a run stops on an inverted element or a NaN
+// instead. No fluid or FE dependency (unit tests: the series alone).
 #include <array>
 #include <cmath>
 #include <deque>
