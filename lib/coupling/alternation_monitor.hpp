@@ -28,11 +28,21 @@
 // rho_s = 8100 kg/m^3) and 0.34-1.38 (sloshing_baffle, 4400) from their first flagged step; the
 // water's first impact on liao_2d's plate, whose rough force the signature alone flags at every
 // density (1162-35 400 kg/m^3), at most 0.29 (the case's plate is raised later, at 0.359 s and 0.55,
-// once it is wetted over its height: the cases' READMEs, "Stability envelope"). A known gap: a
-// linear instability growing by 1.45x a step or faster is not raised before it saturates (the
-// window's newest steps dominate its mean load; a series 1 + 0.01 (-g)^n is raised at steps 23-42
-// for g = 1.1-1.4, not within 60 for g >= 1.45); such a run stops on an inverted element or a NaN
-// instead. No fluid or FE dependency (unit tests: the series alone).
+// once it is wetted over its height: the cases' READMEs, "Stability envelope").
+// Fast growth, the second test: the persistence test above cannot raise a linear instability that
+// grows by 1.45x a step or faster before it saturates (the window's newest steps dominate its mean
+// load; a series 1 + 0.01 (-g)^n was raised at steps 23-42 for g = 1.1-1.4, never within 60 for
+// g >= 1.45; a real run then stopped on an inverted element or a NaN). So the monitor also raises
+// when the force's step-to-step change F_n - F_n-1 has reversed its direction on each of the last
+// growth_reversals steps while growing by at least growth_ratio each time (a period-2 mode whose
+// amplitude doubles in three steps: a motion the step resolves turns once per half period, a
+// ring or noise of steady amplitude does not grow), the newest r_n is above limit x the window's
+// median load (the median: the newest steps do not dominate it), and the energy test holds over
+// the steps there are. A series 1 + 0.001 (-g)^n is raised at n = 16, 9 and 6 for g = 1.45, 2 and
+// 3, with its alternation at 0.38, 0.51 and 0.73 of the load: before the load changes sign, where
+// a real run's p >= 0 clamp saturates it.
+// No fluid or FE dependency (unit tests: the series alone).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <deque>
@@ -49,6 +59,10 @@ namespace mpsfem::coupling {
 template <int dim>
 class AlternationMonitor {
 public:
+  /// The fast-growth test (header): reversals of F_n - F_n-1 in a row, each growing by this ratio.
+  static constexpr int growth_reversals = 3;
+  static constexpr double growth_ratio = 1.25;
+
   /// window: steps (>= 2); limit: r_n over the mean |F| [-]; limit <= 0 switches it off.
   /// energy_limit: the share of the window's interface work that the step must have created for
   /// the alarm to be raised [-]; <= 0: the force's signature alone.
@@ -66,11 +80,29 @@ public:
     account_.push_back({energy_created, interface_work});
     if (static_cast<int>(account_.size()) > window_ + 1) account_.pop_front();
     forces_.push_back(force);
-    if (forces_.size() > 3) forces_.pop_front();
-    if (forces_.size() < 3) return std::nullopt;
-    rough_.push_back(0.25 * (forces_[2] - 2 * forces_[1] + forces_[0]).norm());
-    size_.push_back(std::max(forces_[2].norm(), pressure_magnitude));
+    if (forces_.size() > history) forces_.pop_front();
+    const std::size_t f = forces_.size();
+    if (f < 3) return std::nullopt;
+    rough_.push_back(0.25 * (forces_[f - 1] - 2 * forces_[f - 2] + forces_[f - 3]).norm());
+    size_.push_back(std::max(forces_[f - 1].norm(), pressure_magnitude));
     if (static_cast<int>(rough_.size()) > window_) rough_.pop_front(), size_.pop_front();
+    if (auto growth = growing_alternation()) {
+      const double created = created_share();
+      if (!(energy_limit_ > 0) || created > energy_limit_) {
+        std::ostringstream os;
+        os << "the interface force's step-to-step change reversed its direction on each of the last "
+           << growth_reversals << " steps, growing by " << *growth
+           << "x a step (the added-mass instability of a partitioned step, growing fast); its second difference "
+              "|F_n - 2 F_n-1 + F_n-2| / 4 is "
+           << 100 * rough_.back() / median_load() << " % of the median load " << median_load()
+           << (dim == 2 ? " N/m" : " N");
+        if (energy_limit_ > 0)
+          os << ", and the step created " << 100 * created << " % of the interface work as energy (limit "
+             << 100 * energy_limit_ << " %)";
+        os << advice;
+        return os.str();
+      }
+    }
     if (static_cast<int>(rough_.size()) < window_) return std::nullopt;
     double mean_force = 0, mean_rough = 0;
     for (int k = 0; k < window_; ++k) mean_force += size_[k], mean_rough += rough_[k];
@@ -85,8 +117,7 @@ public:
     // The energy the window's steps created at the interface, over the work its load did: an
     // oscillation the structure takes part in pumps energy; a rough force on a structure whose
     // response stays smooth (a heavy plate under an impact's pressure noise) does not.
-    const double work = account_.back()[1] - account_.front()[1];
-    const double created = work > 0 ? (account_.back()[0] - account_.front()[0]) / work : 0.0;
+    const double created = created_share();
     if (energy_limit_ > 0 && !(created > energy_limit_)) return std::nullopt;
     std::ostringstream os;
     os << "the interface force oscillates at the step's scale (the added-mass instability of a partitioned "
@@ -99,8 +130,7 @@ public:
     if (energy_limit_ > 0)
       os << ", and the step created " << 100 * created << " % of the window's interface work as energy (limit "
          << 100 * energy_limit_ << " %)";
-    os << ": couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for "
-          "this scheme and step";
+    os << advice;
     return os.str();
   }
 
@@ -117,7 +147,7 @@ public:
     a.doubles("alternation/energy_created", created);
     a.doubles("alternation/interface_work", work);
     if (!a.loading()) return;
-    if (forces.size() > 3 || rough.size() != size.size() || static_cast<int>(rough.size()) > window_ ||
+    if (forces.size() > history || rough.size() != size.size() || static_cast<int>(rough.size()) > window_ ||
         created.size() != work.size() || static_cast<int>(created.size()) > window_ + 1)
       throw InputError(a.file(), "alternation", "holds a series that a window of " + std::to_string(window_) +
                                                     " steps cannot have (another alternation_window?)");
@@ -129,9 +159,42 @@ public:
   }
 
 private:
+  static constexpr std::size_t history = growth_reversals + 2;  // forces: growth_reversals + 1 changes
+  static constexpr const char* advice =
+      ": couple more strongly (scheme = \"iqn_ils\" or \"aitken\"), or the structure is too light for this "
+      "scheme and step";
+
+  /// The fast-growth test: the geometric mean growth of |F_n - F_n-1| when it has reversed its
+  /// direction growth_reversals times in a row, each time by >= growth_ratio, and the newest r_n
+  /// is above limit x the median load; nothing otherwise.
+  std::optional<double> growing_alternation() const {
+    const std::size_t f = forces_.size();
+    if (f < history) return std::nullopt;
+    Vec<dim> later = forces_[f - 1] - forces_[f - 2];
+    const double newest = later.norm();
+    for (std::size_t k = f - 2; k + growth_reversals + 1 > f - 1; --k) {
+      const Vec<dim> earlier = forces_[k] - forces_[k - 1];
+      if (!(later.dot(earlier) < 0) || !(later.norm() >= growth_ratio * earlier.norm())) return std::nullopt;
+      later = earlier;
+    }
+    const double load = median_load();
+    if (!(load > 0) || !(rough_.back() > limit_ * load)) return std::nullopt;
+    return std::pow(newest / later.norm(), 1.0 / growth_reversals);
+  }
+  double median_load() const {
+    std::vector<double> s(size_.begin(), size_.end());
+    std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+    return s[s.size() / 2];
+  }
+  /// The energy the account's steps created at the interface, over the work the load did (0 without work).
+  double created_share() const {
+    const double work = account_.back()[1] - account_.front()[1];
+    return work > 0 ? (account_.back()[0] - account_.front()[0]) / work : 0.0;
+  }
+
   int window_;
   double limit_, energy_limit_;
-  std::deque<Vec<dim>> forces_;                   // the last three
+  std::deque<Vec<dim>> forces_;                   // the last `history`
   std::deque<double> rough_, size_;               // r_n and |F_n| over the window
   std::deque<std::array<double, 2>> account_;     // (energy created, interface work) after each step, window + 1
 };

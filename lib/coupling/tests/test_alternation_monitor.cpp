@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,6 +66,42 @@ TEST(AlternationMonitor, KeepsQuietForADecayingRingButRaisesAGrowingOne) {
   // x1.03 per step: growing -> raised as soon as the window is full
   AlternationMonitor<2> growing(20, 0.2);
   EXPECT_EQ(first_alarm(growing, [](int n) { return 1.0 + 0.3 * std::pow(1.03, n) * (n % 2 ? -1 : 1); }, 40), 21);
+}
+
+TEST(AlternationMonitor, RaisesAFastGrowthBeforeItSaturates) {
+  // F_n = 1 + 0.001 (-g)^n: a linear instability of gain g from a small seed. The persistence test
+  // alone never raised g >= 1.45 within 60 steps; the fast-growth test raises it while its
+  // alternation 0.001 g^n is still below the load (the load has not changed sign: no clamp yet).
+  for (const auto& [g, expected] : {std::pair{1.45, 16}, std::pair{2.0, 9}, std::pair{3.0, 6}}) {
+    AlternationMonitor<2> m(20, 0.2);
+    const int raised = first_alarm(m, [g = g](int n) { return 1.0 + 1e-3 * std::pow(-g, n); }, 60);
+    EXPECT_EQ(raised, expected) << "gain " << g;
+    EXPECT_LT(1e-3 * std::pow(g, raised), 1.0) << "gain " << g << ": raised only after it saturated";
+  }
+  // below growth_ratio a step (1.2: x1.73 in three steps) it is the persistence test's, once the
+  // window is full; before this test, such a series was raised there too (steps 23-42 for 1.1-1.4)
+  AlternationMonitor<2> slow(20, 0.2);
+  EXPECT_GE(first_alarm(slow, [](int n) { return 1.0 + 0.05 * std::pow(-1.2, n); }, 60), 21);
+}
+
+TEST(AlternationMonitor, TheFastGrowthTestNeedsThePumpedEnergyToo) {
+  // the gain-2 series: raised at n = 9 when the step created 0.8 of the interface work, not when
+  // it created 0.3 (then the growth runs on until the window's persistence test, which the energy
+  // limit holds back too); a steady period-2 ring (no growth) is the persistence test's alone
+  for (const double share : {0.8, 0.3}) {
+    AlternationMonitor<2> m(20, 0.2, 0.5);
+    int raised = -1;
+    for (int n = 0; n < 30 && raised < 0; ++n)
+      if (m.add(Vec<2>(0.0, 1.0 + 1e-3 * std::pow(-2.0, n)), 0.0, share * n, 1.0 * n)) raised = n;
+    EXPECT_EQ(raised, share > 0.5 ? 9 : -1) << "created share " << share;
+  }
+  // the diagnostic names the test and the growth
+  AlternationMonitor<2> m(20, 0.2);
+  std::optional<std::string> what;
+  for (int n = 0; n < 30 && !what; ++n) what = m.add(Vec<2>(0.0, 1.0 + 1e-3 * std::pow(-2.0, n)));
+  ASSERT_TRUE(what);
+  EXPECT_NE(what->find("reversed its direction"), std::string::npos) << *what;
+  EXPECT_NE(what->find("growing by 2x"), std::string::npos) << *what;
 }
 
 TEST(AlternationMonitor, WithAnEnergyLimitRaisesOnlyWhatThePartitionedStepPumps) {
