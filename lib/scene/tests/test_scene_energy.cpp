@@ -85,6 +85,30 @@ TEST(InterfaceEnergy, TheAlarmTellsTheInstabilityFromARoughLoadOnASmoothResponse
   EXPECT_EQ(first_alarm(noise_force_only, 0.0, true), 21) << "the force alone should show the signature";
 }
 
+// A fast instability (m_a = 2-5 m_s: the error grows 2-5x a step; a real run's p >= 0 clamp
+// saturates it within a few steps) must be raised by the alarm's fast-growth test as soon as its
+// history allows (5 forces: step 4), with the staggered scheme's energy limit; the persistence
+// test alone cannot judge before its window is full (step 21). A stable one (m_a < m_s) under the
+// same sudden load rings down and is never raised.
+TEST(InterfaceEnergy, TheAlarmRaisesAFastInstabilityWithinItsFirstSteps) {
+  const auto first_alarm = [](double ratio, int steps) {
+    StaggeredOscillator o;
+    o.m_a = ratio * o.m_s;
+    coupling::AlternationMonitor<2> m(20, 0.2, 0.5);
+    for (int n = 0; n < steps; ++n) {
+      o.step();
+      if (m.add(Vec<2>(0.0, o.F), 0.0, o.c.interface_energy_error, o.c.interface_work)) return n;
+    }
+    return -1;
+  };
+  for (const double ratio : {2.0, 3.0, 5.0}) {
+    const int raised = first_alarm(ratio, 100);
+    EXPECT_GE(raised, 4) << "m_a / m_s = " << ratio;
+    EXPECT_LE(raised, 6) << "m_a / m_s = " << ratio << ": the fast growth was not raised within its first steps";
+  }
+  for (const double ratio : {0.5, 0.9}) EXPECT_EQ(first_alarm(ratio, 300), -1) << "m_a / m_s = " << ratio;
+}
+
 TEST(InterfaceEnergy, TheInterfaceWorkIsTheLoadsWorkOnTheStructureInMagnitude) {
   CouplingComponent<2> c;  // Newmark's load average times the structure's own move, summed in magnitude
   c.account_interface_energy(one(-100.0), one(-200.0), one(0.0), one(-1e-4), one(0.0));
