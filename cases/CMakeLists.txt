@@ -212,6 +212,18 @@ add_test(NAME stability_envelope.sloshing_baffle
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(stability_envelope.sloshing_baffle PROPERTIES LABELS acceptance TIMEOUT 900)
 
+# The staggered scheme on antoci_gate's measured envelope (its README "Stability envelope"), ci
+# tier: CSS holds at no gate density up to 40x, so only the outside point runs: at the case's gate
+# (1100 kg/m^3) it is stopped by the added-mass alarm (0.105 s) with finite probes; with the alarm
+# off the run is still classed unstable, by its energy account (0.19), and this test fails. The
+# default (IQN-ILS) point is ci.antoci_gate, whose gates include the energy criterion. ~15 s.
+add_test(NAME stability_envelope.antoci_gate
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/envelope_css_test.sh $<TARGET_FILE:mpsfem> ${MPSFEM_PYTHON}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/antoci_gate ${PROJECT_BINARY_DIR}/stability_envelope_antoci_gate
+                 gate gate "1100 kg/m^3" none
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(stability_envelope.antoci_gate PROPERTIES LABELS acceptance TIMEOUT 300)
+
 # Scheduling: ctest -j2 starts the tests of highest COST first. A fresh clone has no timings of its
 # own (Testing/Temporary/CTestCostData.txt), so the longest acceptance tests carry the seconds they
 # took in session 17's fresh-clone CI (two at a time): started last, stability_envelope.liao_2d

@@ -7,25 +7,31 @@
 # and the energy criterion passing). IN_CLASSES (default "stable") widens that to "stable,wrong"
 # for a case whose ci tier fails an accuracy gate whatever the scheme (liao_2d's peak times): the
 # point must still finish without an alarm and pass every stability criterion (those make it
-# "unstable").
+# "unstable"). RHO_IN "none": the case has no measured stable point for CSS (antoci_gate: CSS holds
+# at no density up to 40x); only the outside point is run.
 #   envelope_css_test.sh MPSFEM PYTHON CASE OUT COUPLING STRUCTURE RHO_OUT RHO_IN [IN_CLASSES]
 set -u
 mpsfem=$1 python=$2 case=$3 out=$4 coupling=$5 structure=$6 rho_out=$7 rho_in=$8 in_classes=${9:-stable}
 rm -rf "$out"
+densities=$rho_out; [[ $rho_in != none ]] && densities="$rho_out,$rho_in"
 "$mpsfem" sweep "$case" --tier ci --no-plots --stability --out "$out" --set "coupling.$coupling.scheme=\"staggered\"" \
-  --vary "structure.$structure.density=$rho_out,$rho_in" > "$out.log" 2>&1 || { tail -30 "$out.log"; echo "FAIL: the sweep exited non-zero"; exit 1; }
+  --vary "structure.$structure.density=$densities" > "$out.log" 2>&1 || { tail -30 "$out.log"; echo "FAIL: the sweep exited non-zero"; exit 1; }
 "$python" - "$out" "$rho_out" "$rho_in" "$in_classes" <<'PY' || exit 1
 import csv, math, os, sys
 out, rho_out, rho_in, in_classes = sys.argv[1:5]
 rows = list(csv.DictReader(open(os.path.join(out, "envelope.csv"))))
-if len(rows) != 2:
-    sys.exit(f"FAIL: {len(rows)} variants in envelope.csv, expected 2")
-bad, ok = rows
+expected = 1 if rho_in == "none" else 2
+if len(rows) != expected:
+    sys.exit(f"FAIL: {len(rows)} variants in envelope.csv, expected {expected}")
+bad, ok = rows[0], (rows[1] if expected == 2 else None)
 if bad["class"] != "unstable" or "oscillates at the step's scale" not in bad["why"]:
     sys.exit(f"FAIL: CSS at {rho_out} is {bad['class']} ({bad['why'][:300]}), not stopped by the added-mass alarm")
 probes = list(csv.DictReader(open(os.path.join(out, "variant_0", "probes.csv"))))
 if any(not math.isfinite(float(v)) for r in probes for v in r.values()):
     sys.exit("FAIL: the unstable run wrote a non-finite probe value")
+if ok is None:
+    print(f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}")
+    sys.exit(0)
 if ok["class"] not in in_classes.split(","):
     sys.exit(f"FAIL: CSS at {rho_in} is {ok['class']} (allowed: {in_classes}): {ok['why'][:300]}")
 print(f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}; "
