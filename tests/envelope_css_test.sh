@@ -29,11 +29,10 @@ if bad["class"] != "unstable" or "oscillates at the step's scale" not in bad["wh
 probes = list(csv.DictReader(open(os.path.join(out, "variant_0", "probes.csv"))))
 if any(not math.isfinite(float(v)) for r in probes for v in r.values()):
     sys.exit("FAIL: the unstable run wrote a non-finite probe value")
-if ok is None:
-    print(f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}")
-    sys.exit(0)
-if ok["class"] not in in_classes.split(","):
-    sys.exit(f"FAIL: CSS at {rho_in} is {ok['class']} (allowed: {in_classes}): {ok['why'][:300]}")
-print(f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}; "
-      f"at {rho_in} {ok['class']} ({ok['steps']} steps{'; ' + ok['why'][:200] if ok['why'] else ''})")
+report = f"ok: CSS at {rho_out} unstable, stopped at t = {float(probes[-1]['time']):.4f} s: {bad['why'][:120]}"
+if ok is not None:
+    if ok["class"] not in in_classes.split(","):
+        sys.exit(f"FAIL: CSS at {rho_in} is {ok['class']} (allowed: {in_classes}): {ok['why'][:300]}")
+    report += f"; at {rho_in} {ok['class']} ({ok['steps']} steps{'; ' + ok['why'][:200] if ok['why'] else ''})"
+print(report)
 PY
