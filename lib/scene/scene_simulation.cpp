@@ -263,24 +263,29 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     history.push_back(residual);
     const double rms = (d - trial).norm() / std::sqrt(static_cast<double>(s.num_nodes()));
     if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) return take(k, residual);
-    if (k == o.max_subiterations && residual <= o.accept_residual) {
-      ++c.unconverged_steps;
-      return take(k, residual);
+    if (k < o.max_subiterations) {
+      auto scope = timer_.scope(stage_subiteration_);
+      last_output = d;  // the next sub-iteration's Newton starts here
+      trial = accelerator_->next(trial, d);
+      continue;
     }
-    if (k == o.max_subiterations) {
-      std::ostringstream os;
-      os << "coupling '" << c.name << "' (" << coupling::to_string(o.scheme) << "): step " << fluid_n.step + 1
-         << " (t = " << fluid_n.time << " s -> " << fluid_n.time + dt << " s) did not converge in " << k
-         << " sub-iterations to |r|/|d - d_n| <= " << o.tolerance;
-      if (o.accept_residual > 0) os << " (nor to the accept_residual " << o.accept_residual << ")";
-      os << "; |r|/|d - d_n| per sub-iteration:";
-      for (double h : history) os << " " << h;
-      os << "; last |d - d_n| = " << increment << " m, RMS |r| per node " << rms << " m";
-      throw NumericalError(os.str());
-    }
-    auto scope = timer_.scope(stage_subiteration_);
-    last_output = d;  // the next sub-iteration's Newton starts here
-    trial = accelerator_->next(trial, d);
+    // Not converged in max_subiterations: accepted within accept_residual (counted, and the first
+    // few and then every 100th said in the log, as halved steps are), else the step fails.
+    const bool accepted = residual <= o.accept_residual;
+    std::ostringstream os;
+    os << "coupling '" << c.name << "' (" << coupling::to_string(o.scheme) << "): step " << fluid_n.step + 1
+       << " (t = " << fluid_n.time << " s -> " << fluid_n.time + dt << " s) did not converge in " << k
+       << " sub-iterations to |r|/|d - d_n| <= " << o.tolerance;
+    if (o.absolute_tolerance > 0) os << " or RMS |r| per node <= " << o.absolute_tolerance << " m";
+    if (o.accept_residual > 0) os << (accepted ? "; accepted within" : " (nor to") << " the accept_residual " << o.accept_residual << (accepted ? "" : ")");
+    os << "; |r|/|d - d_n| per sub-iteration:";
+    for (double h : history) os << " " << h;
+    os << "; last |d - d_n| = " << increment << " m, RMS |r| per node " << rms << " m";
+    if (!accepted) throw NumericalError(os.str());
+    ++c.unconverged_steps;
+    if (c.unconverged_steps <= 5 || c.unconverged_steps % 100 == 0)
+      std::cerr << "\naccepted-unconverged step #" << c.unconverged_steps << ": " << os.str() << "\n";
+    return take(k, residual);
   }
 }
 

@@ -83,9 +83,17 @@ TEST(sceneSubiteration, AcceptResidualTakesANonConvergedStepAndCountsIt) {
     sets.push_back("coupling.gate.accept_residual=" + accept);
     return sets;
   };
-  // A generous bound: every step ends after its 2 sub-iterations, is taken and counted.
+  // A generous bound: every step ends after its 2 sub-iterations, is taken and counted, and the log
+  // says so with its residual history (as for a halved step).
+  testing::internal::CaptureStderr();
   const auto r = run(with("0.9"), "accept");
+  const std::string log = testing::internal::GetCapturedStderr();
   ASSERT_FALSE(r.failed) << r.failure;
+  EXPECT_NE(log.find("accepted-unconverged step #1: coupling 'gate' (aitken): step 1 (t = 0 s -> 0.0005 s) did not "
+                     "converge in 2 sub-iterations"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("accepted within the accept_residual 0.9; |r|/|d - d_n| per sub-iteration: "), std::string::npos) << log;
   const auto& n = r.probes.at("unconverged").y;
   const auto& res = r.probes.at("residual").y;
   ASSERT_EQ(n.size(), 5u);
