@@ -167,13 +167,13 @@ add_test(NAME fuzz.inputs
 set_tests_properties(fuzz.inputs PROPERTIES LABELS acceptance TIMEOUT 1500)
 
 # The 3D coupling verification of issue #15 (hydrostatic_plate/verification/plate_3d): the 3D plate
-# held in y against the same set-up in 2D, run beside. Pending: its interface load is 5 % low
-# (README "Measured"); run on purpose with  ctest -L pending.
+# held in y against the same set-up in 2D, run beside (~100 s on one thread). Pending until session
+# 21, when its 5 % load deficit was found in the box walls' typing (README "The fix").
 add_test(NAME ci.hydrostatic_plate_3d
          COMMAND mpsfem validate ${CMAKE_CURRENT_SOURCE_DIR}/hydrostatic_plate/verification/plate_3d --tier ci
                  --out ${PROJECT_BINARY_DIR}/validation/hydrostatic_plate_3d-ci
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(ci.hydrostatic_plate_3d PROPERTIES LABELS pending)
+set_tests_properties(ci.hydrostatic_plate_3d PROPERTIES LABELS acceptance)
 
 # Two points of hydrostatic_plate's measured stability envelope (issue #19; its README "Stability
 # envelope"), ci resolution, to 0.1 s: the default scheme (IQN-ILS) at the case's plate is stable;

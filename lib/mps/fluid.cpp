@@ -1,7 +1,9 @@
 #include "mps/fluid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,8 +79,60 @@ template <int dim> int Fluid<dim>::add_tank(const Vec<dim>& lo, const Vec<dim>& 
 }
 
 template <int dim>
-int Fluid<dim>::add_solid_box(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name, unsigned wetted) {
-  return add_boundary(generate_solid_box<dim>(prm_.dp, lo, hi, wetted), name);
+int Fluid<dim>::add_solid_box(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name, unsigned wetted,
+                              bool ghost_where_covered) {
+  const int g = add_boundary(generate_solid_box<dim>(prm_.dp, lo, hi, wetted), name);
+  if (ghost_where_covered) covered_faces_.push_back({g, lo, hi, wetted});
+  return g;
+}
+
+// A wall particle of a ghost_where_covered box stays one if, across at least one of the wetted
+// faces it lies within dp of, the lattice site one dp outward holds no boundary particle of
+// another group (to dp/4); else it becomes a ghost (it copies its nearest wall particle, map_ghosts).
+template <int dim> std::size_t Fluid<dim>::apply_covered_faces() {
+  if (covered_applied_ || initialised_) return 0;
+  covered_applied_ = true;
+  if (covered_faces_.empty()) return 0;
+  std::size_t retyped = 0;
+  const double h = prm_.dp, tol2 = 0.0625 * h * h;
+  using Cell = std::array<std::int64_t, 3>;
+  const auto cell = [h](const Vec<dim>& x) {
+    Cell c{0, 0, 0};
+    for (int a = 0; a < dim; ++a) c[a] = static_cast<std::int64_t>(std::floor(x[a] / h));
+    return c;
+  };
+  std::map<Cell, std::vector<std::uint32_t>> grid;  // the boundary particles by cell of size dp
+  for (std::uint32_t i = 0; i < boundary_count_; ++i) grid[cell(p_.position[i])].push_back(i);
+  const auto covered = [&](const Vec<dim>& s, const BoundaryGroup<dim>& own) {
+    const Cell c = cell(s);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); ++dz) {
+          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (const auto j : it->second)
+            if ((j < own.first || j >= own.first + own.count) && (p_.position[j] - s).squaredNorm() < tol2) return true;
+        }
+    return false;
+  };
+  for (const auto& box : covered_faces_) {
+    const auto& grp = groups_[box.group];
+    for (std::size_t i = grp.first; i < grp.first + grp.count; ++i) {
+      if (p_.type[i] != ParticleType::wall) continue;
+      const Vec<dim>& x = p_.position[i];
+      bool open = false;
+      for (int a = 0; a < dim && !open; ++a)
+        for (int side = 0; side < 2 && !open; ++side) {
+          if (!((box.wetted >> (2 * a + side)) & 1u)) continue;
+          if ((side == 0 ? x[a] - box.lo[a] : box.hi[a] - x[a]) >= h) continue;
+          Vec<dim> s = x;
+          s[a] += side == 0 ? -h : h;
+          open = !covered(s, grp);
+        }
+      if (!open) p_.type[i] = ParticleType::ghost, ++retyped;
+    }
+  }
+  return retyped;
 }
 
 template <int dim> void Fluid<dim>::add_pair_filter(std::shared_ptr<PairFilter<dim>> filter) {
@@ -182,6 +236,7 @@ template <int dim> void Fluid<dim>::map_ghosts() {
 
 template <int dim> void Fluid<dim>::initialise() {
   const std::size_t n = p_.size();
+  apply_covered_faces();
   ppe_.set_unknowns(p_, prm_.wall_pressure == WallPressure::ppe);
   map_ghosts();
   work_.assign(n, Vec<dim>::Zero());

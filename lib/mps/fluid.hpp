@@ -124,7 +124,17 @@ public:
   /// Adds a solid's wall + ghost particles as a new boundary group; returns the group id.
   int add_boundary(const BoundaryBlock<dim>& block, const std::string& name);
   int add_tank(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name = "tank");
-  int add_solid_box(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name, unsigned wetted_faces = ~0u);
+  /// ghost_where_covered: where another solid (a boundary particle of another group: a wall box, a
+  /// structure's interface particles) sits one dp across a wetted face, that face's layer is made of
+  /// ghosts, not wall particles, at the first step (when every group is in): as a tank's walls are
+  /// beyond its cavity (generate_tank: wall particles only within dp of the water's side). Without
+  /// it every particle within dp of a wetted face is a wall particle (a PPE unknown), also under or
+  /// beside another box (plate_3d README "Where the deficit comes from").
+  int add_solid_box(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name, unsigned wetted_faces = ~0u,
+                    bool ghost_where_covered = false);
+  /// Makes the covered parts of ghost_where_covered boxes ghosts (once; the first step does it if
+  /// no one did: call it when every boundary group is in). Returns how many wall particles it retyped.
+  std::size_t apply_covered_faces();
 
   /// Pairs to drop after every neighbour search (applied in the order added; see pair_filter.hpp).
   void add_pair_filter(std::shared_ptr<PairFilter<dim>> filter);
@@ -210,6 +220,13 @@ private:
   Particles<dim> p_;
   std::size_t boundary_count_ = 0;
   std::vector<BoundaryGroup<dim>> groups_;
+  struct CoveredFaces {  // a ghost_where_covered box
+    int group;
+    Vec<dim> lo, hi;
+    unsigned wetted;
+  };
+  std::vector<CoveredFaces> covered_faces_;
+  bool covered_applied_ = false;
   std::vector<std::int32_t> ghost_source_;  // boundary particle -> wall particle it copies (-1: none)
   std::vector<char> rigid_wall_;            // boundary particle of a rigid wall group (no structure behind it)
   NeighborSearch<dim> nb_;

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <iostream>
 
 #include "core/curve_file.hpp"
 #include "core/error.hpp"
@@ -254,6 +255,11 @@ std::unique_ptr<Simulation> build_dim(CaseFile& file) {
                                          "coupling: they iterate on that structure's state");
     }
   }
+  // Every boundary group is in: the covered parts of ghost_where_covered boxes become ghosts now,
+  // so that the first snapshot shows the types the steps use.
+  if (fluid)
+    if (const auto n = fluid->apply_covered_faces())
+      std::cout << "  walls: " << n << " wall particles under or beside another solid made ghosts (ghost_where_covered)\n";
   // Probes keep pointers to the components: structures and fluid live on the heap, and moving the
   // couplings vector into the simulation keeps its elements where they are.
   auto probes = read_probes<dim>(root, structures, fluid.get(), couplings, gravity, frame);

@@ -171,8 +171,11 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
       const std::string kind = w.text("kind", {}, {"tank", "box"});
       Vec<dim> lo, hi;
       read_box<dim>(w, lo, hi);
+      // ghost_where_covered (boxes): the parts of the wetted faces that another solid covers are
+      // ghosts, not wall particles, as a tank's (mps::Fluid::add_solid_box)
       const int g = kind == "tank" ? fluid->add_tank(lo, hi, name)
-                                   : fluid->add_solid_box(lo, hi, name, wetted_face_bits(w, dim));
+                                   : fluid->add_solid_box(lo, hi, name, wetted_face_bits(w, dim),
+                                                          w.flag("ghost_where_covered", false));
       if (auto m = w.optional_section("motion")) fluid->set_motion(g, read_motion<dim>(*m));
     }
   }
