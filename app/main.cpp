@@ -123,7 +123,9 @@ int main(int argc, char** argv) {
   CLI::App app{"mpsfem: partitioned MPS-FEM solver and V&V suite (Zhang, Zhao & Wan 2021)"};
   app.require_subcommand(1);
 
-  std::string case_arg, out, tier, reference_dir, from;
+  // run has its own tier (none: the case's base); validate's and sweep's default to ci. (One shared
+  // variable took ci from their defaults, and `mpsfem run CASE` ran the ci tier.)
+  std::string case_arg, out, tier, run_tier, reference_dir, from;
   std::vector<std::string> sets, vary;
   bool no_plots = false;
   bool stability = false;
@@ -131,7 +133,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case and write results.h5 / results.xdmf / probes.csv");
   run->add_option("case", case_arg, "case directory (holding case.toml) or case file")->required();
   run->add_option("--out", out, "output directory (default out/<case>-run)");
-  run->add_option("--tier", tier, "apply the overrides of [tiers.<tier>] (e.g. ci, full)");
+  run->add_option("--tier", run_tier, "apply the overrides of [tiers.<tier>] (e.g. ci, full; default: none, the case's base)");
   run->add_option("--set", sets, "override a value: key=value (dotted key, TOML value or \"5 mm\")");
   run->add_option("--reference-dir", reference_dir,
                   "directory of the public reference data, for motions read from it (default: $MPSFEM_REFERENCE_DIR)");
@@ -234,10 +236,10 @@ int main(int argc, char** argv) {
     restart.checkpoint_every = wall_interval_of(checkpoint_every);
     if (run->parsed()) {
       const std::string dir = !restart.dir.empty() ? restart.dir : !out.empty() ? out : "out/" + case_name_of(case_file_of(case_arg)) + "-run";
-      continue_hint = "mpsfem run " + case_arg + " --restart '" + dir + "'" + (tier.empty() ? "" : " --tier " + tier) +
+      continue_hint = "mpsfem run " + case_arg + " --restart '" + dir + "'" + (run_tier.empty() ? "" : " --tier " + run_tier) +
                       (sets.empty() ? "" : " --set ...(the same)");
     }
-    if (run->parsed()) return run_command(case_arg, out, tier, sets, reference_dir_of(reference_dir), max_steps, restart);
+    if (run->parsed()) return run_command(case_arg, out, run_tier, sets, reference_dir_of(reference_dir), max_steps, restart);
 
     validation::ValidateOptions vo;
     vo.case_file = case_file_of(case_arg);

@@ -98,6 +98,14 @@ mpsfem_input_error_test(check_unknown_structure "key 'checks.no_fluid_in_gate.st
 mpsfem_input_error_test(wall_function_without_viscosity "key 'fluid.wall_function': needs kinematic_viscosity > 0"
                         run ${CMAKE_CURRENT_SOURCE_DIR}/dam_break --set fluid.wall_function=true --set "fluid.kinematic_viscosity=0 m^2/s")
 mpsfem_input_error_test(missing_case "case file not found" run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_case)
+# `mpsfem run` without --tier runs the case's base. Until session 21 it shared its variable with
+# validate's --tier, whose default is ci: `mpsfem run cases/antoci_gate` ran the ci tier (dp = 1.5 mm),
+# and this case file, which has no [tiers], stopped with "this case defines no tiers".
+add_test(NAME run.without_tier
+         COMMAND sh -c "rm -rf \"$1\" && \"$0\" run cases/hydrostatic_plate/verification/plate_3d/diagnostics/rigid_floor.toml --set 'time.end=\"2 ms\"' --out \"$1\""
+                 $<TARGET_FILE:mpsfem> ${PROJECT_BINARY_DIR}/run_without_tier
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.without_tier PROPERTIES LABELS unit)
 set(cant3d ${CMAKE_CURRENT_SOURCE_DIR}/cantilever_3d)
 mpsfem_input_error_test(symmetry_unknown_group "key 'structure.plate.symmetry.y': no physical group named 'nope'"
                         run ${cant3d} --set structure.plate.symmetry.y=[\"nope\"])
