@@ -126,7 +126,7 @@ public:
   int add_tank(const Vec<dim>& lo, const Vec<dim>& hi, const std::string& name = "tank");
   /// ghost_where_covered: where another solid (a boundary particle of another group: a wall box, a
   /// structure's interface particles) sits one dp across a wetted face, that face's layer is made of
-  /// ghosts, not wall particles, at the first step (when every group is in): as a tank's walls are
+  /// ghosts, not wall particles, by apply_covered_faces (once every group is in): as a tank's walls are
   /// beyond its cavity (generate_tank: wall particles only within dp of the water's side). Without
   /// it every particle within dp of a wetted face is a wall particle (a PPE unknown), also under or
   /// beside another box (plate_3d README "Where the deficit comes from").
