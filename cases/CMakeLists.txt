@@ -98,6 +98,8 @@ mpsfem_input_error_test(check_unknown_structure "key 'checks.no_fluid_in_gate.st
 mpsfem_input_error_test(wall_function_without_viscosity "key 'fluid.wall_function': needs kinematic_viscosity > 0"
                         run ${CMAKE_CURRENT_SOURCE_DIR}/dam_break --set fluid.wall_function=true --set "fluid.kinematic_viscosity=0 m^2/s")
 mpsfem_input_error_test(missing_case "case file not found" run ${CMAKE_CURRENT_SOURCE_DIR}/no_such_case)
+mpsfem_input_error_test(covered_faces_on_a_moving_box "key 'walls.gate.ghost_where_covered': is decided once, at the start, and a moving box uncovers its faces"
+                        run ${CMAKE_CURRENT_SOURCE_DIR}/liao_2d --set walls.gate.ghost_where_covered=true)
 # `mpsfem run` without --tier runs the case's base. Until session 21 it shared its variable with
 # validate's --tier, whose default is ci: `mpsfem run cases/antoci_gate` ran the ci tier (dp = 1.5 mm),
 # and this case file, which has no [tiers], stopped with "this case defines no tiers".

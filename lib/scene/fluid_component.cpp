@@ -172,10 +172,13 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
       Vec<dim> lo, hi;
       read_box<dim>(w, lo, hi);
       // ghost_where_covered (boxes): the parts of the wetted faces that another solid covers are
-      // ghosts, not wall particles, as a tank's (mps::Fluid::add_solid_box)
+      // ghosts, not wall particles, as a tank's (mps::Fluid::add_solid_box). Decided once, at the
+      // start: a box that moves uncovers them (liao_2d's gate, lifted off the floor).
+      const bool covered = kind == "box" && w.flag("ghost_where_covered", false);
+      if (covered && w.has("motion"))
+        w.fail("ghost_where_covered", "is decided once, at the start, and a moving box uncovers its faces: static boxes only");
       const int g = kind == "tank" ? fluid->add_tank(lo, hi, name)
-                                   : fluid->add_solid_box(lo, hi, name, wetted_face_bits(w, dim),
-                                                          w.flag("ghost_where_covered", false));
+                                   : fluid->add_solid_box(lo, hi, name, wetted_face_bits(w, dim), covered);
       if (auto m = w.optional_section("motion")) fluid->set_motion(g, read_motion<dim>(*m));
     }
   }
