@@ -1,9 +1,7 @@
 #include "mps/fluid.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -95,24 +93,14 @@ template <int dim> std::size_t Fluid<dim>::apply_covered_faces() {
   if (covered_faces_.empty()) return 0;
   std::size_t retyped = 0;
   const double h = prm_.dp, tol2 = 0.0625 * h * h;
-  using Cell = std::array<std::int64_t, 3>;
-  const auto cell = [h](const Vec<dim>& x) {
-    Cell c{0, 0, 0};
-    for (int a = 0; a < dim; ++a) c[a] = static_cast<std::int64_t>(std::floor(x[a] / h));
-    return c;
-  };
-  std::map<Cell, std::vector<std::uint32_t>> grid;  // the boundary particles by cell of size dp
-  for (std::uint32_t i = 0; i < boundary_count_; ++i) grid[cell(p_.position[i])].push_back(i);
-  const auto covered = [&](const Vec<dim>& s, const BoundaryGroup<dim>& own) {
-    const Cell c = cell(s);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); ++dz) {
-          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == grid.end()) continue;
-          for (const auto j : it->second)
-            if ((j < own.first || j >= own.first + own.count) && (p_.position[j] - s).squaredNorm() < tol2) return true;
-        }
+  // the boundary particles' neighbours within 1.25 dp: the site one dp across a face and dp/4 round it
+  const std::vector<Vec<dim>> xb(p_.position.begin(), p_.position.begin() + static_cast<std::ptrdiff_t>(boundary_count_));
+  NeighborSearch<dim> ns;
+  ns.build(xb, 1.25 * h, 1.25 * h);
+  const auto covered = [&](std::size_t i, const Vec<dim>& s, const BoundaryGroup<dim>& own) {
+    const std::uint32_t* nb = ns.neighbors(i);
+    for (int m = 0; m < ns.count_large(i); ++m)
+      if (const auto j = nb[m]; (j < own.first || j >= own.first + own.count) && (xb[j] - s).squaredNorm() < tol2) return true;
     return false;
   };
   for (const auto& box : covered_faces_) {
@@ -127,7 +115,7 @@ template <int dim> std::size_t Fluid<dim>::apply_covered_faces() {
           if ((side == 0 ? x[a] - box.lo[a] : box.hi[a] - x[a]) >= h) continue;
           Vec<dim> s = x;
           s[a] += side == 0 ? -h : h;
-          open = !covered(s, grp);
+          open = !covered(i, s, grp);
         }
       if (!open) p_.type[i] = ParticleType::ghost, ++retyped;
     }
