@@ -166,6 +166,9 @@ add_test(NAME reproduce.cantilever_ci
                  ${PROJECT_BINARY_DIR}/reproduce_cantilever_ci
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reproduce.cantilever_ci PROPERTIES LABELS acceptance TIMEOUT 600)
+# Its cost model's step count (fixed steps; adaptive ones scaled as end / dp from the measured runs).
+add_test(NAME reproduce.cost_model COMMAND ${MPSFEM_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reproduce_model_test.py)
+set_tests_properties(reproduce.cost_model PROPERTIES LABELS unit TIMEOUT 60)
 
 # Fuzzed inputs (issue #17): 1 000 malformed inputs derived from the shipped cases (tests/fuzz):
 # each must end in exit 2 naming its file, or in a run that starts correctly; never a crash, a

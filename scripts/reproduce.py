@@ -12,7 +12,8 @@
    c: seconds per unit and fluid solve (one fluid step solved: a sub-iteration or a halved step's
    try counts as one), k: fluid solves per step (the sub-iterations; 1 without coupling or for the
    structure alone, whose "solve" is its step), s >= 1: steps per nominal step (the Courant limit's
-   extra steps). All three are calibrated per case on its own finished runs in the report folder
+   extra steps: a fixed step has none; an adaptive one's count scales as end / dp from the measured
+   runs, steps_model()). All three are calibrated per case on its own finished runs in the report folder
    (any tier; --calibrate-tier ci runs the ci tier first where there are none), else taken from the
    fallback constants below (measured in sessions 10-11, 2 threads). The report sets every estimate
    beside the measured wall time.
@@ -102,22 +103,46 @@ def measured_runs(out_dir, case):
 
 
 def calibrate(out_dir, case, runs):
-    """c (s per unit-solve), s (steps per nominal step), k (solves per step), and how obtained."""
+    """c (s per unit-solve), a steps model, k (solves per step), and how obtained."""
     measured = measured_runs(out_dir, case)
     if measured:
         work = sum(units_of(r) * m["solves"] for r, m in measured)
         c = sum(m["wall_time_s"] for _, m in measured) / work if work > 0 else 0.0
-        nominal = sum(nominal_steps(r) for r, _ in measured)
         steps = sum(m["steps"] for _, m in measured)
-        s = steps / nominal if nominal > 0 else 1.0
         k = sum(m["solves"] for _, m in measured) / steps if steps > 0 else 1.0
-        return c, max(s, 1.0), k, f"{len(measured)} measured run(s) of this case on this machine"
+        return c, steps_model(measured), k, f"{len(measured)} measured run(s) of this case on this machine"
     c, s, k = FALLBACK[kind_of(runs[0])]
-    return c, s, k, f"fallback constants ({kind_of(runs[0])}: no run of this case measured here yet)"
+    fallback = lambda run: nominal_steps(run) * (1.0 if run.get("dt_fixed") else s)
+    return c, fallback, k, f"fallback constants ({kind_of(runs[0])}: no run of this case measured here yet)"
 
 
-def estimate(runs, c, s, k):
-    return sum(c * units_of(r) * nominal_steps(r) * s * k for r in runs)
+def steps_model(measured):
+    """Steps of a run, from the measured runs of its case. A fixed step: end / dt, times the measured
+    fixed runs' excess (retried steps). An adaptive one: the larger of end / dt_max and the Courant
+    limit's count. That count goes as end / dp, since dt = C dp / U and the flow speed U is the
+    case's at any dp. It is scaled from the measured adaptive runs by the sum of steps * dp / end.
+    Plans written before dp was reported: the measured runs' steps per nominal step, as before."""
+    def ratio(group):
+        nominal = sum(nominal_steps(r) for r, _ in group)
+        return max(sum(m["steps"] for _, m in group) / nominal, 1.0) if nominal > 0 else 1.0
+    if any("particle_spacing_m" not in r for r, _ in measured):
+        s = ratio(measured)
+        return lambda run: nominal_steps(run) * s
+    fixed = [(r, m) for r, m in measured if r["dt_fixed"]]
+    adaptive = [(r, m) for r, m in measured if not r["dt_fixed"] and r["particle_spacing_m"] > 0]
+    s_fixed = ratio(fixed) if fixed else 1.0
+    courant = (sum(m["steps"] * r["particle_spacing_m"] for r, m in adaptive) / sum(r["end_time_s"] for r, _ in adaptive)
+               if adaptive else None)  # steps * dp per second simulated [m/s]
+
+    def steps(run):
+        if run.get("dt_fixed") or run.get("particle_spacing_m", 0) <= 0 or courant is None:
+            return nominal_steps(run) * s_fixed if run.get("dt_fixed") else nominal_steps(run) * ratio(measured)
+        return max(nominal_steps(run), courant * run["end_time_s"] / run["particle_spacing_m"])
+    return steps
+
+
+def estimate(runs, c, steps, k):
+    return sum(c * units_of(r) * steps(r) * k for r in runs)
 
 
 def hms(seconds):
@@ -195,9 +220,10 @@ def main():
     print(f"\nestimated cost at tier {a.tier} (model: c * units * steps * k; units = particles + FE dofs):")
     print(f"| case | runs | units (largest run) | nominal steps (largest) | calibration | estimate |\n|---|---|---|---|---|---|")
     for case, runs in plans.items():
-        c, s, k, how = calibrate(out, case, runs)
-        estimates[case] = {"estimate_s": estimate(runs, c, s, k), "c": c, "s": s, "k": k, "calibration": how}
+        c, steps, k, how = calibrate(out, case, runs)
         big = max(runs, key=lambda r: units_of(r) * nominal_steps(r))
+        s = steps(big) / nominal_steps(big) if nominal_steps(big) > 0 else 1.0  # of the largest run, for the table
+        estimates[case] = {"estimate_s": estimate(runs, c, steps, k), "c": c, "s": s, "k": k, "calibration": how}
         print(f"| {case} | {len(runs)} | {units_of(big)} | {nominal_steps(big):.0f} | c = {c:.3g} s per unit-solve, "
               f"s = {s:.2f}, k = {k:.2f} solves/step ({how}) | {hms(estimates[case]['estimate_s'])} |")
     total = sum(e["estimate_s"] for e in estimates.values())

@@ -15,6 +15,7 @@ struct RunSize {
   long structure_dofs = 0;
   long fluid_particles = 0;
   long boundary_particles = 0;
+  double particle_spacing = 0;  // the fluid's dp [m]; 0 without a fluid
 };
 
 struct RunResult {

@@ -343,6 +343,7 @@ RunSize SceneSimulation<dim>::size() const {
   if (fluid_) {
     r.fluid_particles = static_cast<long>(fluid_->fluid_count());
     r.boundary_particles = static_cast<long>(fluid_->boundary_count());
+    r.particle_spacing = fluid_->parameters().dp;
   }
   for (const auto& s : structures_) {
     r.structure_nodes += s.model->num_nodes();

@@ -40,6 +40,7 @@ public:
   RunResult run(const RunOptions& options) override;
   double end_time() const override { return time_.end; }
   double dt_ceiling() const override { return time_.dt > 0 ? time_.dt : time_.dt_max; }
+  bool fixed_dt() const override { return time_.dt > 0; }
   RunSize size() const override;
   std::vector<std::string> active_stages() const override;
   std::vector<std::string> probe_names() const override {

@@ -42,6 +42,8 @@ public:
   virtual double end_time() const = 0;
   /// The fixed time step, or the ceiling of the adaptive one [s] (cost estimates).
   virtual double dt_ceiling() const = 0;
+  /// Whether the time step is fixed ([time] dt), not adapted below dt_max by the Courant limit.
+  virtual bool fixed_dt() const = 0;
   virtual RunSize size() const = 0;
   /// One line per active component and stage, for the run log.
   virtual std::vector<std::string> active_stages() const = 0;

@@ -870,7 +870,9 @@ int validate(const ValidateOptions& o) {
                                  {"boundary_particles", size.boundary_particles},
                                  {"structure_dofs", size.structure_dofs},
                                  {"end_time_s", r.sim->end_time()},
-                                 {"dt_ceiling_s", r.sim->dt_ceiling()}});
+                                 {"dt_ceiling_s", r.sim->dt_ceiling()},
+                                 {"dt_fixed", r.sim->fixed_dt()},
+                                 {"particle_spacing_m", size.particle_spacing}});
     }
     write_text(o.plan_json, to_json(toml::table{{"case", o.case_file.parent_path().filename().string()},
                                                 {"tier", o.tier}, {"runs", list}}));
