@@ -134,9 +134,13 @@ def steps_model(measured):
     courant = (sum(m["steps"] * r["particle_spacing_m"] for r, m in adaptive) / sum(r["end_time_s"] for r, _ in adaptive)
                if adaptive else None)  # steps * dp per second simulated [m/s]
 
+    s_all = ratio(measured)
+
     def steps(run):
-        if run.get("dt_fixed") or run.get("particle_spacing_m", 0) <= 0 or courant is None:
-            return nominal_steps(run) * s_fixed if run.get("dt_fixed") else nominal_steps(run) * ratio(measured)
+        if run.get("dt_fixed"):
+            return nominal_steps(run) * s_fixed
+        if courant is None or run.get("particle_spacing_m", 0) <= 0:  # no adaptive run measured, or no fluid
+            return nominal_steps(run) * s_all
         return max(nominal_steps(run), courant * run["end_time_s"] / run["particle_spacing_m"])
     return steps
 
