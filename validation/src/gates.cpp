@@ -69,6 +69,10 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
     set_relative(tail_mean(d, 1.0), reference_scalar("value"));
   } else if (m.kind == "max") {
     res.value = peak(d);
+  } else if (m.kind == "min") {
+    res.value = trough(d);
+  } else if (m.kind == "min_time") {
+    res.value = trough_time(d);
   } else if (m.kind == "max_abs") {
     TimeSeries a = d;
     for (auto& y : a.y) y = std::abs(y);
@@ -76,7 +80,7 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
   } else if (m.kind == "max_over_reference") {
     if (const auto v = reference_scalar("value")) res.value = peak(d) / *v;
   } else if (m.kind == "range") {
-    res.value = peak(d) - *std::min_element(d.y.begin(), d.y.end());
+    res.value = peak(d) - trough(d);
   } else if (m.kind == "arrival_time_error") {
     const auto ta = first_crossing(d, m.threshold), tr = first_crossing(ref_window, m.threshold);
     set_relative(ta, tr, ta ? "the reference never exceeds the threshold" : "the probe never exceeds the threshold");

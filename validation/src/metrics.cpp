@@ -144,6 +144,14 @@ double peak_time(const TimeSeries& s) {
   return s.empty() ? std::nan("") : s.t[std::max_element(s.y.begin(), s.y.end()) - s.y.begin()];
 }
 
+double trough(const TimeSeries& s) {
+  return s.empty() ? std::nan("") : *std::min_element(s.y.begin(), s.y.end());
+}
+
+double trough_time(const TimeSeries& s) {
+  return s.empty() ? std::nan("") : s.t[std::min_element(s.y.begin(), s.y.end()) - s.y.begin()];
+}
+
 double band_fraction(const TimeSeries& s, const TimeSeries& lower, const TimeSeries& upper) {
   if (lower.empty() || upper.empty()) return std::nan("");
   const double a = std::max(lower.t.front(), upper.t.front()), b = std::min(lower.t.back(), upper.t.back());

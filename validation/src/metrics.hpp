@@ -50,6 +50,9 @@ double integral(const TimeSeries& s);
 double peak(const TimeSeries& s);
 /// Time of the (first) largest value of s, NaN when empty.
 double peak_time(const TimeSeries& s);
+/// The smallest sample and its time (the first of equal ones): a trough, the mirror of peak().
+double trough(const TimeSeries& s);
+double trough_time(const TimeSeries& s);
 
 /// Fraction of the samples of s, among those inside both curves' time spans, that lie between
 /// `lower` and `upper` (both interpolated at the sample times, bounds included); NaN when no

@@ -26,6 +26,8 @@ std::string MetricSpec::definition() const {
   if (kind == "tail_mean") return "mean of '" + probe + "' over the last " + std::to_string(tail_fraction) + " of the run";
   if (kind == "mean_rel_error") return "|mean of '" + probe + "' over the window - ref| / |ref|";
   if (kind == "max") return "max of '" + probe + "' over the window";
+  if (kind == "min") return "min of '" + probe + "' over the window";
+  if (kind == "min_time") return "time [s] of the min of '" + probe + "' over the window";
   if (kind == "max_abs") return "max of |'" + probe + "'| over the window";
   if (kind == "max_over_reference") return "max of '" + probe + "' over the window / ref";
   if (kind == "range") return "max - min of '" + probe + "' over the window";
@@ -57,7 +59,7 @@ std::string MetricSpec::definition() const {
 const std::vector<std::string>& metric_kinds() {
   static const std::vector<std::string> kinds{
       "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
-      "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "max_abs", "max_over_reference", "range",
+      "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "min", "min_time", "max_abs", "max_over_reference", "range",
       "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
       "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth", "energy_created"};
   return kinds;
@@ -131,7 +133,7 @@ Plan Plan::read(Section v) {
       m.kind = s.text("kind", {}, metric_kinds());
       m.probe = s.text("probe");
       const bool needs_reference =
-          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "max_abs" && m.kind != "range" && m.kind != "peak_time" &&
+          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "min" && m.kind != "min_time" && m.kind != "max_abs" && m.kind != "range" && m.kind != "peak_time" &&
           m.kind != "count_per_step" && m.kind != "first_crossing_time" && m.kind != "tail_growth";
       m.reference = s.text("reference", needs_reference ? std::nullopt : std::optional<std::string>(""));
       if (m.kind == "band_fraction") m.reference_upper = s.text("reference_upper");
@@ -189,20 +191,22 @@ Plan Plan::read(Section v) {
       if (l.size() >= 2 && (l.front() == '\'' || l.front() == '"') && l.back() == l.front()) l = l.substr(1, l.size() - 2);
     cs.labels = c->text_list("labels", unquoted);
     if (cs.labels.size() != cs.values.size()) c->fail("labels", "needs one label per value");
+    if (c->has("finest")) {
+      cs.finest = c->literal_list("finest").front();
+      cs.finest_label = c->text("finest_label", cs.finest);
+    }
+    // One linked value per convergence value, and with a finest run one more for it (the last).
+    const std::size_t linked_count = cs.values.size() + (cs.finest.empty() ? 0 : 1);
     if (auto lv = c->optional_section("linked_values"))
       for (const auto& k : lv->value_keys()) {
         if (std::find(cs.linked.begin(), cs.linked.end(), k) == cs.linked.end())
           lv->fail(k, "not one of the linked keys");
         cs.linked_values[k] = lv->literal_list(k);
-        if (cs.linked_values[k].size() != cs.values.size()) lv->fail(k, "needs one value per convergence value");
+        if (cs.linked_values[k].size() != linked_count)
+          lv->fail(k, cs.finest.empty() ? "needs one value per convergence value"
+                                        : "needs one value per convergence value and one more, the last, for the finest run");
       }
     cs.metrics = c->text_list("metrics");
-    if (c->has("finest") && !cs.linked_values.empty())
-      c->fail("finest", "a finest value with linked_values is not supported: give the finest run as the last value");
-    if (c->has("finest")) {
-      cs.finest = c->literal_list("finest").front();
-      cs.finest_label = c->text("finest_label", cs.finest);
-    }
     cs.relative_slack = c->quantity("relative_slack", "1", std::nullopt, Range::non_negative());
     // [validation.convergence.absolute_slack]: per metric, in the metric's own unit, a floor for
     // quantities that level off near zero (a relative slack alone fails 0.005 -> 0.007).

@@ -59,7 +59,8 @@ struct ConvergenceSpec {
   std::string parameter;                // dotted key varied, coarse to fine
   std::vector<std::string> linked;      // further keys that take the same value (e.g. L = dp)
   // [validation.convergence.linked_values]: a linked key's own value at each step (e.g. L = 2 dp),
-  // TOML text, one per value; linked keys not listed take the varied value itself.
+  // TOML text, one per value and, with a finest value, one more for it (the last); linked keys not
+  // listed take the varied value itself.
   std::map<std::string, std::vector<std::string>> linked_values;
   std::vector<std::string> values;      // TOML text of each value, e.g. "\"6 mm\""
   std::vector<std::string> labels;      // for tables and legends

@@ -846,7 +846,7 @@ int validate(const ValidateOptions& o) {
       runs.push_back(prepare(o, overrides(c.values[i], i), "convergence/" + c.labels[i], "convergence",
                              key + " = " + c.labels[i], nullptr));
     if (!c.finest.empty())
-      runs.push_back(prepare(o, overrides(c.finest), "convergence/finest " + c.finest_label,
+      runs.push_back(prepare(o, overrides(c.finest, c.values.size()), "convergence/finest " + c.finest_label,
                              "convergence_reference", key + " = " + c.finest_label + " (finest)", nullptr));
   }
   for (const auto& v : plan.variants) runs.push_back(prepare(o, v.overrides, v.name, v.name, v.name, nullptr));

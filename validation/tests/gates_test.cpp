@@ -167,6 +167,15 @@ TEST(ValidationGates, ArrivalTimeWithThresholdSaysEarlyOrLate) {
 TEST(ValidationGates, PeakTimeBandAndPeakRatioKinds) {
   auto m = spec("peak_time");
   EXPECT_DOUBLE_EQ(evaluate(m, &hat, {}, {}).value, 2.0);
+  // min and min_time: the trough of the hat turned over, inside a window that leaves out t = 0 and 4
+  const TimeSeries dip{{0, 1, 2, 3, 4}, {0, -1, -2, -1, -3}};
+  m = spec("min_time");
+  m.t_start = 0.5, m.t_end = 3.5;
+  EXPECT_DOUBLE_EQ(evaluate(m, &dip, {}, {}).value, 2.0);
+  m.kind = "min";
+  EXPECT_DOUBLE_EQ(evaluate(m, &dip, {}, {}).value, -2.0);
+  m.t_end = 1e300;  // the deeper sample at t = 4 counts again
+  EXPECT_DOUBLE_EQ(evaluate(m, &dip, {}, {}).value, -3.0);
   m = spec("peak_time_rel_error", 0.2);
   m.reference = "exp";
   const auto late = evaluate(m, &hat, curve({{0, 1.6, 4}, {0, 3, 0}}), {});  // peak at 2 against 1.6

@@ -276,4 +276,10 @@ TEST(ValidationPlan, ShiftsBetweenRunsSnapshotsLinkedValuesAndDisabledMetrics) {
             std::string::npos);
   EXPECT_NE(input_error([&] { plan_of(conv + "linked_values = { \"s.M\" = [\"4 mm\", \"2 mm\"] }\n"); }).find("not one of the linked"),
             std::string::npos);
+  // with a finest run, one linked value more: its own (the last)
+  const auto f = plan_of(conv + "finest = [\"0.5 mm\"]\nlinked_values = { \"s.L\" = [\"4 mm\", \"2 mm\", \"1 mm\"] }\n");
+  EXPECT_EQ(f.convergence->linked_values.at("s.L").back(), "'1 mm'");
+  EXPECT_NE(input_error([&] { plan_of(conv + "finest = [\"0.5 mm\"]\nlinked_values = { \"s.L\" = [\"4 mm\", \"2 mm\"] }\n"); })
+                .find("one more, the last, for the finest run"),
+            std::string::npos);
 }

@@ -117,6 +117,10 @@ TEST(ValidationMetrics, PeriodAndAmplitudeUseEveryWholeCycle) {
 TEST(ValidationMetrics, PeakTimeAndBandFraction) {
   TimeSeries s{{0, 1, 2, 3, 4}, {0, 2, 5, 1, 0}};
   EXPECT_DOUBLE_EQ(peak_time(s), 2.0);
+  TimeSeries dip{{0, 1, 2, 3, 4}, {0, -2, -5, -5, 1}};  // a trough held over two samples: the first
+  EXPECT_DOUBLE_EQ(trough(dip), -5.0);
+  EXPECT_DOUBLE_EQ(trough_time(dip), 2.0);
+  EXPECT_TRUE(std::isnan(trough_time(TimeSeries{})));
   TimeSeries lower{{0.5, 3.5}, {0.5, 0.5}}, upper{{0, 4}, {3, 3}};
   // Samples inside both spans [0.5, 3.5]: t = 1, 2, 3 with 2, 5, 1 -> 2 of 3 in [0.5, 3].
   EXPECT_DOUBLE_EQ(band_fraction(s, lower, upper), 2.0 / 3.0);
