@@ -802,7 +802,11 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, const std:
     const std::string over = labels[m - 3] + ", " + labels[m - 2] + ", " + labels[m - 1];
     t << "\nGCI of " << name << " (measured quantity, " << over << "; Fs = 1.25, reported): ";
     if (!gci) {
-      t << "n/a (a difference is zero or changes sign)";
+      const double e32 = f[m - 3] - f[m - 2], e21 = f[m - 2] - f[m - 1];
+      t << (e32 == 0.0 || e21 == 0.0 || (e32 > 0.0) != (e21 > 0.0)
+                ? "n/a (a difference is zero or changes sign)"
+                : "n/a (no order p > 0 fits the three: the differences shrink too slowly for these refinement "
+                  "ratios; not in the asymptotic range)");
       continue;
     }
     t << "p = " << fmt(gci->p) << ", GCI_fine = " << fmt(100.0 * gci->gci_fine) << " % (+- "
