@@ -170,11 +170,17 @@ std::optional<double> observed_order(double e_coarse, double e_fine, double h_co
 }
 
 std::optional<GridConvergence> grid_convergence_index(double f_coarse, double f_medium, double f_fine, double h_coarse,
-                                                      double h_medium, double h_fine, double safety_factor) {
-  const double e32 = f_coarse - f_medium, e21 = f_medium - f_fine;
-  if (!(e32 != 0.0 && e21 != 0.0 && (e32 > 0.0) == (e21 > 0.0) && f_fine != 0.0 && f_medium != 0.0) ||
-      !(h_fine > 0.0 && h_medium > h_fine && h_coarse > h_medium))
+                                                      double h_medium, double h_fine, double safety_factor,
+                                                      std::string* why) {
+  const auto none = [why](const char* reason) {
+    if (why) *why = reason;
     return std::nullopt;
+  };
+  const double e32 = f_coarse - f_medium, e21 = f_medium - f_fine;
+  if (!(e32 != 0.0 && e21 != 0.0 && (e32 > 0.0) == (e21 > 0.0)))
+    return none("a difference is zero or changes sign");
+  if (!(f_fine != 0.0 && f_medium != 0.0)) return none("a finer solution is zero");
+  if (!(h_fine > 0.0 && h_medium > h_fine && h_coarse > h_medium)) return none("the spacings do not decrease");
   const double r21 = h_medium / h_fine, r32 = h_coarse / h_medium, ratio = std::abs(e32 / e21);
   std::optional<double> p;
   if (std::abs(r21 - r32) <= 1e-12 * r21) {
@@ -185,11 +191,13 @@ std::optional<GridConvergence> grid_convergence_index(double f_coarse, double f_
       return q * std::log(r21) + std::log((std::pow(r32, q) - 1.0) / (std::pow(r21, q) - 1.0)) - std::log(ratio);
     };
     double lo = 1e-6, hi = 50.0;
-    if (F(lo) > 0.0 || F(hi) < 0.0) return std::nullopt;
+    if (F(lo) > 0.0 || F(hi) < 0.0)
+      return none("no order p > 0 fits the three: the differences shrink too slowly for these refinement ratios; "
+                  "not in the asymptotic range");
     for (int i = 0; i < 200; ++i) (F(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
     p = 0.5 * (lo + hi);
   }
-  if (!p) return std::nullopt;
+  if (!p) return none("no order p > 0 fits the three: the differences do not shrink; not in the asymptotic range");
   const double a21 = std::pow(r21, *p), a32 = std::pow(r32, *p);
   GridConvergence g{*p, safety_factor * std::abs(e21 / f_fine) / (a21 - 1.0),
                     safety_factor * std::abs(e32 / f_medium) / (a32 - 1.0), 0.0};

@@ -2,6 +2,7 @@
 // Error measures of a computed signal against a reference. Each is a plain function so that it
 // can be tested on signals with a known answer.
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/time_series.hpp"
@@ -77,8 +78,10 @@ struct GridConvergence {
 /// p solves |f_coarse - f_medium| / |f_medium - f_fine| = r21^p (r32^p - 1) / (r21^p - 1) (a
 /// solution f = f0 + C h^p); at r21 = r32 = r that is observed_order(|f_c - f_m|, |f_m - f_f|, r, 1).
 /// nullopt when a difference or a finer solution is zero, the differences change sign
-/// (oscillatory convergence), the h are not decreasing, or no p in (0, 50] fits.
+/// (oscillatory convergence), the h are not decreasing, or no p in (0, 50] fits; `why`, if given,
+/// then says which.
 std::optional<GridConvergence> grid_convergence_index(double f_coarse, double f_medium, double f_fine, double h_coarse,
-                                                      double h_medium, double h_fine, double safety_factor = 1.25);
+                                                      double h_medium, double h_fine, double safety_factor = 1.25,
+                                                      std::string* why = nullptr);
 
 }  // namespace mpsfem::validation

@@ -3,7 +3,7 @@
 #include "core/units.hpp"
 
 #include <algorithm>
-
+#include <set>
 #include <sstream>
 
 namespace mpsfem::validation {
@@ -132,9 +132,10 @@ Plan Plan::read(Section v) {
       m.name = name;
       m.kind = s.text("kind", {}, metric_kinds());
       m.probe = s.text("probe");
-      const bool needs_reference =
-          m.kind != "tail_mean" && m.kind != "tail_std" && m.kind != "max" && m.kind != "min" && m.kind != "min_time" && m.kind != "max_abs" && m.kind != "range" && m.kind != "peak_time" &&
-          m.kind != "count_per_step" && m.kind != "first_crossing_time" && m.kind != "tail_growth";
+      // Kinds that read the probe alone
+      static const std::set<std::string> probe_only{"tail_mean", "tail_std", "max", "min", "min_time", "max_abs", "range",
+                                                     "peak_time", "count_per_step", "first_crossing_time", "tail_growth"};
+      const bool needs_reference = !probe_only.count(m.kind);
       m.reference = s.text("reference", needs_reference ? std::nullopt : std::optional<std::string>(""));
       if (m.kind == "band_fraction") m.reference_upper = s.text("reference_upper");
       m.t_start = s.quantity("t_start", "s", 0.0, Range::non_negative());

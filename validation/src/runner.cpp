@@ -798,15 +798,12 @@ std::vector<MetricResult> convergence_study(const ConvergenceSpec& c, const std:
     if (finest) f.push_back(finest_results[name].measured), hs.push_back(literal_value(c.finest)), labels.push_back(c.finest_label);
     const std::size_t m = f.size();
     if (m < 3) continue;
-    const auto gci = grid_convergence_index(f[m - 3], f[m - 2], f[m - 1], hs[m - 3], hs[m - 2], hs[m - 1]);
+    std::string why;
+    const auto gci = grid_convergence_index(f[m - 3], f[m - 2], f[m - 1], hs[m - 3], hs[m - 2], hs[m - 1], 1.25, &why);
     const std::string over = labels[m - 3] + ", " + labels[m - 2] + ", " + labels[m - 1];
     t << "\nGCI of " << name << " (measured quantity, " << over << "; Fs = 1.25, reported): ";
     if (!gci) {
-      const double e32 = f[m - 3] - f[m - 2], e21 = f[m - 2] - f[m - 1];
-      t << (e32 == 0.0 || e21 == 0.0 || (e32 > 0.0) != (e21 > 0.0)
-                ? "n/a (a difference is zero or changes sign)"
-                : "n/a (no order p > 0 fits the three: the differences shrink too slowly for these refinement "
-                  "ratios; not in the asymptotic range)");
+      t << "n/a (" << why << ")";
       continue;
     }
     t << "p = " << fmt(gci->p) << ", GCI_fine = " << fmt(100.0 * gci->gci_fine) << " % (+- "
