@@ -12,7 +12,19 @@ fail() { echo "FAIL: $*"; exit 1; }
 args=(validate "$case" --no-plots --reference-dir "$work/refs" --set 'time.end="20 s"')
 "$mpsfem" "${args[@]}" --out "$work/out" --jobs 2 > "$work/first.log" 2>&1 &
 pid=$!
-sleep 2
+# Signal once a run is stepping (its probes.csv has a data row), not after a fixed sleep: under a
+# loaded machine a fixed 2 s could fall before any run had started, and no run then had a
+# checkpoint to leave (session 23). The third run is still waiting for a slot then.
+started=0
+for i in $(seq 1 600); do
+  for f in "$work"/out/*/probes.csv "$work"/out/*/*/probes.csv; do
+    [ -f "$f" ] && [ "$(wc -l < "$f")" -ge 2 ] && started=1
+  done
+  [ $started -eq 1 ] && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.1
+done
+[ $started -eq 1 ] || { kill -9 $pid 2>/dev/null; cat "$work/first.log"; fail "no run started stepping within 60 s"; }
 kill -TERM $pid
 for i in $(seq 1 100); do kill -0 $pid 2>/dev/null || break; sleep 0.2; done
 if kill -0 $pid 2>/dev/null; then kill -9 $pid; fail "validate --jobs 2 did not stop within 20 s of SIGTERM"; fi
