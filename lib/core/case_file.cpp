@@ -262,6 +262,29 @@ double Section::quantity(const std::string& key, const std::string& unit, std::o
   return v;
 }
 
+double Section::length_or_dp(const std::string& key, double dp, std::optional<double> fallback, Range range) {
+  const auto* n = lookup(key);
+  if (!n || !n->is_string()) return quantity(key, "m", fallback, range);
+  const std::string s = *n->value<std::string>();
+  std::size_t used = 0;
+  double number = 0.0;
+  try {
+    number = std::stod(s, &used);
+  } catch (const std::exception&) {
+    return quantity(key, "m", fallback, range);  // its error names the key
+  }
+  const auto first = s.find_first_not_of(' ', used);
+  if (first == std::string::npos || s.substr(first) != "dp") return quantity(key, "m", fallback, range);
+  const double v = number * dp;
+  if (!range.contains(v)) {
+    std::ostringstream os;
+    os << "unphysical value " << s << " = " << v << " m: must lie in " << range.describe();
+    fail(key, os.str());
+  }
+  record(key, toml::value<double>(v), "m");
+  return v;
+}
+
 std::vector<double> Section::quantities(const std::string& key, const std::string& unit, std::size_t length,
                                         std::optional<std::vector<double>> fallback) {
   std::vector<double> out;

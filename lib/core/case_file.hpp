@@ -51,6 +51,10 @@ public:
   /// string with any unit of the same dimension ("10 MPa").
   double quantity(const std::string& key, const std::string& unit, std::optional<double> fallback = {},
                   Range range = Range::any());
+  /// A length [m] that the file may also give in particle spacings, "1e-4 dp" (a tolerance that
+  /// keeps its share of the resolution when dp is refined); stored resolved, in metres.
+  double length_or_dp(const std::string& key, double dp, std::optional<double> fallback = {},
+                      Range range = Range::any());
   /// A fixed-length vector of quantities, e.g. a point [0.2, 0.0] or ["0.2 m", "0 m"].
   std::vector<double> quantities(const std::string& key, const std::string& unit, std::size_t length,
                                  std::optional<std::vector<double>> fallback = {});

@@ -8,7 +8,7 @@ namespace {
 // interface fixed point with Aitken or IQN-ILS (issue #5: the added-mass instability, README of
 // cases/antoci_gate). All keys are read for every scheme, so that a case can switch the scheme
 // with one --set.
-void read_subiteration(Section& c, const coupling::CouplingOptions& o, coupling::SubiterationOptions& out) {
+void read_subiteration(Section& c, const coupling::CouplingOptions& o, double dp, coupling::SubiterationOptions& out) {
   out.scheme = coupling::parse_coupling_scheme(c.text("scheme", std::string("staggered"), {"staggered", "aitken", "iqn_ils"}));
   if (out.scheme != coupling::CouplingScheme::staggered && o.load_window != 1)
     c.fail("scheme", "sub-iterations need structure_step_every = 1 (the loads of one fluid step per structure step)");
@@ -16,7 +16,10 @@ void read_subiteration(Section& c, const coupling::CouplingOptions& o, coupling:
   // what one step changes, far below the discretization error (epsilon ~ 20 % at ci), and above
   // the noise floor of the PPE (1e-8) and Newton (1e-8) tolerances.
   out.tolerance = c.quantity("subiteration_tolerance", "1", 1e-3, Range::open(0.0, 1.0));
-  out.absolute_tolerance = c.quantity("subiteration_absolute_tolerance", "m", 0.0, Range::non_negative());
+  // The floor on the RMS interface residual per node, in metres or in particle spacings ("1e-4
+  // dp"): in dp it keeps its share of the resolution at every level of a convergence study, where
+  // a fixed floor grows looser against the shrinking steps (antoci_gate README "The absolute floor").
+  out.absolute_tolerance = c.length_or_dp("subiteration_absolute_tolerance", dp, 0.0, Range::non_negative());
   out.max_subiterations = static_cast<int>(c.integer("max_subiterations", 50, Range::closed(1, 1000)));
   // 0.5: Kuttler & Wall 2008's choice for strong added mass (the first step's update).
   out.omega0 = c.quantity("relaxation_omega0", "1", 0.5, Range::open(0.0, 1.0 + 1e-12));
@@ -65,7 +68,7 @@ CouplingComponent<dim> read_coupling(Section c, const std::string& name, std::ve
     const auto m = c.quantities("moment_centre", "m", dim);
     for (int d = 0; d < dim; ++d) out.moment_centre[d] = m[d];
   }
-  read_subiteration(c, o, out.subiteration);
+  read_subiteration(c, o, dp, out.subiteration);
   // The added-mass alarm of the staggered scheme (coupling/alternation_monitor.hpp): over 20 steps
   // (ten periods of the 2 dt oscillation), half of them with a second difference above 20 % of
   // the mean load. 20 %: twice what a sinusoid resolved by 10 steps per period reaches at 100 %

@@ -53,6 +53,24 @@ TEST(CoreCaseFile, ErrorsNameFileLineKeyAndProblem) {
   EXPECT_NE(error_of([&] { s.quantity("missing", "m"); }).find("missing value"), std::string::npos);
 }
 
+TEST(CoreCaseFile, LengthsMayBeGivenInParticleSpacings) {
+  const auto file = write_case("[s]\nfloor = \"1e-4 dp\"\nmetres = \"2 um\"\nbare = 3e-7\nnegative = \"-1 dp\"\nmass = \"1 kg\"\n");
+  auto cf = CaseFile::load(file, "", {});
+  auto s = cf->root().section("s");
+  const double dp = 1.5e-3;
+  EXPECT_DOUBLE_EQ(s.length_or_dp("floor", dp), 1.5e-7);
+  EXPECT_DOUBLE_EQ(s.length_or_dp("metres", dp), 2e-6);
+  EXPECT_DOUBLE_EQ(s.length_or_dp("bare", dp), 3e-7);
+  EXPECT_DOUBLE_EQ(s.length_or_dp("absent", dp, 0.0), 0.0);
+  const auto negative = error_of([&] { s.length_or_dp("negative", dp, {}, Range::non_negative()); });
+  EXPECT_NE(negative.find("s.negative"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("unphysical"), std::string::npos) << negative;
+  const auto mass = error_of([&] { s.length_or_dp("mass", dp); });
+  EXPECT_NE(mass.find("wrong unit"), std::string::npos) << mass;
+  // stored resolved, in metres
+  EXPECT_NE(cf->resolved_toml().find("s.floor = 1.5"), std::string::npos) << cf->resolved_toml();
+}
+
 TEST(CoreCaseFile, UnknownKeysAndTablesAreRejected) {
   auto cf = CaseFile::load(write_case("[s]\nE = 1.0\nEE = 2.0\n[t]\nx = 1\n"), "", {});
   auto s = cf->root().section("s");
