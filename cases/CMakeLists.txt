@@ -202,7 +202,7 @@ set_tests_properties(stability_envelope.hydrostatic_plate PROPERTIES LABELS acce
 
 # The staggered scheme on liao_2d's measured envelope (its README "Stability envelope"), ci tier to
 # 0.45 s: with the case's plate (1161.54 kg/m^3) it runs through the water's first impact and is
-# stopped by the added-mass alarm at 0.359 s, once the plate is wetted over its height (without the
+# stopped by the added-mass alarm at 0.359 s (0.401 s with the collision model, session 24), once the plate is wetted over its height (without the
 # alarm its interface account keeps growing); with a plate of 17 700 kg/m^3 (rho_s/rho_f = 17.7, the
 # added-mass estimate's G = 1) it runs to its end with no alarm and the energy criterion passing,
 # through the impact that raised the force's signature alone at every density (session 16). Its
