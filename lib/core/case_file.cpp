@@ -217,7 +217,8 @@ void Section::record(const std::string& key, toml::node&& value, const std::stri
   file_.record(full(key), std::move(value), unit);
 }
 
-double Section::to_quantity(const std::string& key, const toml::node& node, const std::string& unit) const {
+double Section::to_quantity(const std::string& key, const toml::node& node, const std::string& unit,
+                            std::optional<double> dp) const {
   const auto expected = parse_unit(unit);
   if (!expected) throw std::logic_error("unknown expected unit '" + unit + "' for " + full(key));
   if (node.is_number()) return *node.value<double>() * expected->to_si;
@@ -231,9 +232,11 @@ double Section::to_quantity(const std::string& key, const toml::node& node, cons
       fail(key, "'" + s + "' is not a number with a unit (expected e.g. \"1.5 " + unit + "\")");
     }
     const std::string unit_text = s.substr(used);
-    if (unit_text.find_first_not_of(' ') == std::string::npos) return number * expected->to_si;
+    const auto first = unit_text.find_first_not_of(' ');
+    if (first == std::string::npos) return number * expected->to_si;
+    if (dp && unit_text.substr(first) == "dp") return number * *dp;  // a length in particle spacings
     const auto given = parse_unit(unit_text);
-    if (!given) fail(key, "unknown unit '" + unit_text.substr(unit_text.find_first_not_of(' ')) + "'");
+    if (!given) fail(key, "unknown unit '" + unit_text.substr(first) + "'");
     if (!given->same_dimension(*expected))
       fail(key, "wrong unit: '" + s + "' is " + describe_dimension(*given) + ", expected " +
                     describe_dimension(*expected) + " (" + unit + ")");
@@ -244,9 +247,14 @@ double Section::to_quantity(const std::string& key, const toml::node& node, cons
 
 double Section::quantity(const std::string& key, const std::string& unit, std::optional<double> fallback,
                          Range range) {
+  return checked_quantity(key, unit, fallback, range, std::nullopt);
+}
+
+double Section::checked_quantity(const std::string& key, const std::string& unit, std::optional<double> fallback,
+                                 Range range, std::optional<double> dp) {
   double v;
   if (const auto* n = lookup(key)) {
-    v = to_quantity(key, *n, unit);
+    v = to_quantity(key, *n, unit, dp);
   } else if (fallback) {
     v = *fallback;
   } else {
@@ -263,26 +271,7 @@ double Section::quantity(const std::string& key, const std::string& unit, std::o
 }
 
 double Section::length_or_dp(const std::string& key, double dp, std::optional<double> fallback, Range range) {
-  const auto* n = lookup(key);
-  if (!n || !n->is_string()) return quantity(key, "m", fallback, range);
-  const std::string s = *n->value<std::string>();
-  std::size_t used = 0;
-  double number = 0.0;
-  try {
-    number = std::stod(s, &used);
-  } catch (const std::exception&) {
-    return quantity(key, "m", fallback, range);  // its error names the key
-  }
-  const auto first = s.find_first_not_of(' ', used);
-  if (first == std::string::npos || s.substr(first) != "dp") return quantity(key, "m", fallback, range);
-  const double v = number * dp;
-  if (!range.contains(v)) {
-    std::ostringstream os;
-    os << "unphysical value " << s << " = " << v << " m: must lie in " << range.describe();
-    fail(key, os.str());
-  }
-  record(key, toml::value<double>(v), "m");
-  return v;
+  return checked_quantity(key, "m", fallback, range, dp);
 }
 
 std::vector<double> Section::quantities(const std::string& key, const std::string& unit, std::size_t length,

@@ -91,7 +91,12 @@ private:
   const toml::node& require(const std::string& key) const;
   std::string full(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   void record(const std::string& key, toml::node&& value, const std::string& unit = "");
-  double to_quantity(const std::string& key, const toml::node& node, const std::string& unit) const;
+  /// `dp`, when given, also admits "<number> dp" (a length in particle spacings).
+  double to_quantity(const std::string& key, const toml::node& node, const std::string& unit,
+                     std::optional<double> dp = std::nullopt) const;
+  /// quantity(), with the range check and the record; `dp` as in to_quantity.
+  double checked_quantity(const std::string& key, const std::string& unit, std::optional<double> fallback, Range range,
+                          std::optional<double> dp);
 
   CaseFile& file_;
   std::string path_;
