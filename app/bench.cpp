@@ -65,7 +65,8 @@ void run_child(const BenchOptions& o, const std::string& spacing, const std::str
 }
 
 Sample run_one(const BenchOptions& o, const std::string& spacing, const std::string& radius, int threads) {
-  Sample s{spacing, radius, threads};
+  Sample s;
+  s.spacing = spacing, s.radius = radius, s.threads = threads;
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("bench: pipe failed");
   const pid_t pid = fork();

@@ -68,7 +68,8 @@ std::unique_ptr<CaseFile> CaseFile::load(const std::filesystem::path& file, cons
         else
           os << toml::toml_formatter{value};
         // Strings are re-quoted so that "5 mm" stays a string.
-        std::string text = value.is_string() ? "\"" + os.str() + "\"" : os.str();
+        std::string text = os.str();
+        if (value.is_string()) text = '"' + text + '"';
         cf->apply_override(std::string(key.str()), text, "tier '" + tier + "'");
       }
     }

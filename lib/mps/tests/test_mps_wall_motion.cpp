@@ -101,7 +101,7 @@ TEST(mps_WallMotion, ExternalDriverSetsStateAndReadsPressure) {
     EXPECT_EQ(p.size(), g.count);
     Walls w{0, 0, 0};
     int nb = 0, nl = 0, nr = 0;
-    for (int i = 0; i < g.count; ++i) {
+    for (std::size_t i = 0; i < g.count; ++i) {
       const Vec2& r = g.reference[i];
       if (r.y() < 0 && r.y() > -prm.dp && r.x() > 0.05 && r.x() < width - 0.05) w.bottom += p[i], ++nb;  // wall row
       if (r.y() > 0 && r.y() < depth && r.x() < 0) w.left += p[i], ++nl;
