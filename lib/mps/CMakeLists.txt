@@ -21,7 +21,7 @@ if(MPSFEM_BUILD_TESTS)
     SOURCES tests/test_mps_lattice.cpp tests/test_mps_operators.cpp
             tests/test_mps_free_surface.cpp tests/test_mps_neighbor_search.cpp
             tests/test_mps_wall_motion.cpp tests/test_mps_still_water.cpp
-            tests/test_mps_health_check.cpp tests/test_mps_solvers.cpp
+            tests/test_mps_health_check.cpp tests/test_mps_solvers.cpp tests/test_mps_collision.cpp
             tests/test_mps_amg.cpp tests/test_mps_covered_walls.cpp
             tests/test_mps_probes.cpp
     LIBS mpsfem_mps)

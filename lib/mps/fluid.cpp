@@ -388,9 +388,11 @@ template <int dim> void Fluid<dim>::interpolate_ghost_pressure() {
 }
 
 // Lee et al. (2011) collision model: a pair closer than collision_distance and approaching has
-// its normal relative velocity reversed with restitution e (wall/ghost: infinite mass).
+// its normal relative velocity reversed with restitution e (wall/ghost: infinite mass); with
+// collision_fluid_pairs off, only pairs with a wall or ghost particle.
 template <int dim> void Fluid<dim>::collide(double dt) {
   const double dmin = prm_.collision_distance * prm_.dp, e = prm_.collision_restitution;
+  const bool fluid_pairs = prm_.collision_fluid_pairs;
   const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = boundary_count_; i < n; ++i) {
@@ -398,13 +400,15 @@ template <int dim> void Fluid<dim>::collide(double dt) {
     const std::uint32_t* nb = nb_.neighbors(i);
     for (int k = 0; k < nb_.count_small(i); ++k) {
       const std::uint32_t j = nb[k];
+      const bool fluid_j = p_.type[j] == ParticleType::fluid;
+      if (fluid_j && !fluid_pairs) continue;
       const Vec<dim> r = p_.position[j] - p_.position[i];
       const double d = r.norm();
       if (d >= dmin || d == 0) continue;
       const Vec<dim> nrm = r / d;
       const double vn = (p_.velocity[i] - p_.velocity[j]).dot(nrm);  // > 0: approaching
       if (vn <= 0) continue;
-      const double share = p_.type[j] == ParticleType::fluid ? 0.5 : 1.0;
+      const double share = fluid_j ? 0.5 : 1.0;
       du -= share * (1.0 + e) * vn * nrm;
     }
     work_[i] = du;

@@ -171,6 +171,9 @@ template <int dim> struct Parameters {
   bool collision = false;
   double collision_distance = 0.85;    // pairs closer than this are corrected [dp] (Lee et al.)
   double collision_restitution = 0.2;  // coefficient of restitution [-]
+  /// false: only pairs with a wall or ghost particle are corrected (fluid against a structure's or
+  /// the tank's wall layer), fluid-fluid pairs are left to the pressure
+  bool collision_fluid_pairs = true;
 
   // --- housekeeping
   /// A step whose start was saved (save_state: a coupling's sub-iterations may take it again)

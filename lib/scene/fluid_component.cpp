@@ -150,6 +150,7 @@ std::unique_ptr<mps::Fluid<dim>> read_fluid(Section root, const Vec<dim>& gravit
   p.collision = f.flag("collision", p.collision);
   p.collision_distance = f.quantity("collision_distance", "1", p.collision_distance, Range::open(0.0, 1.0));
   p.collision_restitution = f.quantity("collision_restitution", "1", p.collision_restitution, Range::closed(0.0, 1.0));
+  p.collision_fluid_pairs = f.text("collision_pairs", std::string("all"), {"all", "walls"}) == "all";
   p.penetration_distance = f.quantity("penetration_distance", "1", p.penetration_distance, Range::open(0.0, 1.0));
   p.reorder_interval = static_cast<int>(f.integer("reorder_interval", p.reorder_interval, Range::closed(0, 1e6)));
   if (f.has("domain_min") || f.has("domain_max")) {

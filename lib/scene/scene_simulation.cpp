@@ -376,7 +376,7 @@ std::vector<std::string> SceneSimulation<dim>::active_stages() const {
        << ", neighbour search, number density + free surface, PPE, correction";
     for (int g = 0; g < fluid_->group_count(); ++g)
       if (fluid_->group(g).motion) os << ", wall motion '" << fluid_->group(g).name << "'";
-    if (p.collision) os << ", collision model";
+    if (p.collision) os << ", collision model" << (p.collision_fluid_pairs ? "" : " (pairs with a wall only)");
     if (p.wall_function) os << ", log-law wall shear (wall function)";
     out.push_back(os.str());
   } else {
