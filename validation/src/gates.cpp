@@ -103,8 +103,11 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
     // reference's peak in the whole window
     const TimeSeries tail = d.window(t1 - m.tail_fraction * (t1 - t0), t1);
     const double scale = peak(ref_window);
-    if (scale > 0.0 && !tail.empty()) res.value = (peak(tail) - tail.y.front()) / scale;
-    else res.missing = "the reference (an energy) is never positive in the window";
+    if (scale > 0.0 && !tail.empty()) {
+      res.value = (peak(tail) - tail.y.front()) / scale;
+      // reported beside it, signed: the tail's net change (< 0: the interface removed energy)
+      res.measured = (tail.y.back() - tail.y.front()) / scale;
+    } else res.missing = "the reference (an energy) is never positive in the window";
   } else if (m.kind == "tail_growth") {
     res.value = tail_growth(d, m.tail_fraction);
     if (!std::isfinite(res.value)) res.missing = "the earlier part's mean is zero or has no sample";
@@ -190,9 +193,14 @@ std::optional<double> signed_error(const MetricResult& m) {
 }
 
 std::string signed_error_text(const MetricResult& m) {
+  std::ostringstream os;
+  if (m.kind == "energy_created" && std::isfinite(m.measured)) {
+    os << "net " << std::showpos << std::setprecision(4) << m.measured << std::noshowpos << " ("
+       << (m.measured < 0 ? "removed" : "created") << ")";
+    return os.str();
+  }
   const auto e = signed_error(m);
   if (!e) return "";
-  std::ostringstream os;
   os << std::showpos << std::setprecision(4) << *e << std::noshowpos << " ("
      << (*e == 0.0 ? "exact" : is_time_error(m.kind) ? (*e < 0 ? "early" : "late") : (*e < 0 ? "below" : "above")) << ")";
   return os.str();

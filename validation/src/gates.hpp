@@ -57,7 +57,8 @@ MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Refere
 
 /// (measured - reference_value) / |reference_value| of a relative error; nullopt for other kinds.
 std::optional<double> signed_error(const MetricResult& m);
-/// The signed error with its direction: "+0.003152 (late)", "-0.1 (below)"; "" when none.
+/// The signed error with its direction: "+0.003152 (late)", "-0.1 (below)"; for energy_created the
+/// window's signed net change, "net -0.0015 (removed)"; "" when none.
 std::string signed_error_text(const MetricResult& m);
 
 /// One run's quantity in a convergence study (coarse to fine).

@@ -363,7 +363,7 @@ void load_all(std::vector<Run>& runs, const fs::path& dir) {
   for (auto& r : runs) {
     if (!r.twin.empty()) continue;  // take_twins
     if (single && r.name != "base") {
-      r.unavailable = "run folder not found: " + dir.string() + " holds a single run, taken as the base run";
+      r.unavailable = "not run: " + dir.string() + " holds a single run, taken as the base run";
       r.summary_known = false;
       continue;
     }
@@ -522,6 +522,8 @@ toml::table metric_json(const MetricResult& m) {
     t.insert("reference_value", m.reference_value);
   }
   if (const auto e = signed_error(m)) t.insert("signed_error", *e);
+  // energy_created gates the largest gain; its net change is signed (< 0: energy removed)
+  if (m.kind == "energy_created" && std::isfinite(m.measured)) t.insert("net_change", m.measured);
   t.insert("reference", m.reference);
   t.insert("run", m.run);
   t.insert("definition", m.definition);
@@ -666,6 +668,7 @@ void print_table(const std::vector<MetricResult>& ms, std::ostream& os) {
     std::string verdict = m.pass ? "PASS" : "FAIL";
     if (m.missing.rfind("run failed", 0) == 0)
       verdict = "FAIL (" + m.missing.substr(0, m.missing.find(')') + 1) + ": see the runs table)";
+    else if (m.missing.rfind("not run", 0) == 0) verdict = "NOT RUN (" + m.missing.substr(9) + "; not passed)";
     else if (!m.missing.empty()) verdict = "FAIL (" + m.missing + ")";
     os << "| " << m.name << " | " << m.run << " | " << fmt(m.value) << " | " << signed_error_text(m) << " | "
        << gate_text(m) << " | " << verdict << " |\n";

@@ -66,7 +66,7 @@ validate(1 out --from "${WORK}/partial")
 expect("${out}" "soft_period_rel_error \\| soft \\| n/a \\|[^\n]*FAIL \\(run folder not found: [^\n]*partial/soft\\)")
 validate(1 out --from "${first}/base" --out "${WORK}/single")
 expect("${out}" "\\| period_rel_error \\| base \\| [^|]+ \\| [^|]+ \\| <= 0.05 \\| PASS \\|")
-expect("${out}" "FAIL \\(run folder not found: [^\n]*holds a single run")
+expect("${out}" "NOT RUN \\([^\n]*holds a single run, taken as the base run; not passed\\)")
 
 # Parameters that differ from the case as resolved now: exit 2 naming the folder and the key, nothing written.
 file(COPY "${first}/" DESTINATION "${WORK}/altered")

@@ -12,9 +12,9 @@ namespace {
 
 MetricSpec spec(const std::string& kind, std::optional<double> limit = {}) {
   MetricSpec m;
-  m.name = "m";
+  m.name = std::string("m");  // moved, not assigned from a literal: GCC 12's false -Wrestrict
   m.kind = kind;
-  m.probe = "p";
+  m.probe = std::string("p");
   m.limit = limit;
   return m;
 }
@@ -305,10 +305,19 @@ TEST(ValidationGates, EnergyCreatedIsTheLateGrowthOverTheReferencePeak) {
   const auto r = evaluate(whole, &created, energy, {});
   EXPECT_DOUBLE_EQ(r.value, 0.25);
   EXPECT_TRUE(r.pass);
+  EXPECT_DOUBLE_EQ(r.measured, 0.25);  // the net change, (3 - 0.5) / 10
+  EXPECT_EQ(signed_error_text(r), "net +0.25 (created)");
   auto late = spec("energy_created", 0.15);
   late.tail_fraction = 0.5;
   EXPECT_DOUBLE_EQ(evaluate(late, &created, energy, {}).value, 0.2);
   EXPECT_FALSE(evaluate(late, &created, energy, {}).pass);
+  // an interface that removes energy: no gain to gate, and the net change says how much went
+  const TimeSeries removed{{0, 1, 2, 3, 4}, {0.0, -0.5, -1.0, -0.8, -1.5}};
+  const auto r2 = evaluate(whole, &removed, energy, {});
+  EXPECT_DOUBLE_EQ(r2.value, 0.0);
+  EXPECT_TRUE(r2.pass);
+  EXPECT_DOUBLE_EQ(r2.measured, -0.15);
+  EXPECT_EQ(signed_error_text(r2), "net -0.15 (removed)");
   const auto none = evaluate(whole, &created, curve({{0, 1, 2, 3, 4}, {0, 0, 0, 0, 0}}), {});
   EXPECT_FALSE(none.pass);
   EXPECT_NE(none.missing.find("never positive"), std::string::npos);
