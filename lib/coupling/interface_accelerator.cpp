@@ -1,5 +1,7 @@
 #include "coupling/interface_accelerator.hpp"
 
+#include <sstream>
+
 #include <Eigen/QR>
 #include <stdexcept>
 
@@ -19,6 +21,14 @@ std::string to_string(CouplingScheme s) {
     case CouplingScheme::iqn_ils: return "iqn_ils";
   }
   return "?";
+}
+
+std::string SubiterationOptions::describe_convergence() const {
+  std::ostringstream os;
+  os << "|r|/|d - d_n| <= " << tolerance;
+  if (absolute_tolerance > 0) os << " or RMS |r| per node <= " << absolute_tolerance << " m";
+  if (absolute_rate_tolerance > 0) os << " or RMS |r| per node <= " << absolute_rate_tolerance << " m/s * dt";
+  return os.str();
 }
 
 AitkenRelaxation::AitkenRelaxation(double omega0) : omega0_(omega0), omega_(omega0) {}

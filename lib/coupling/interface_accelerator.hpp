@@ -33,6 +33,13 @@ struct SubiterationOptions {
   /// point), whose small increment makes the relative test ask for a residual below the fluid's
   /// own step-to-step noise.
   double absolute_tolerance = 0;
+  /// The same floor as a residual velocity [m/s] (0: off): converged when the RMS per node
+  /// <= absolute_rate_tolerance * dt. A step's increment scales with dt, so a floor in metres set for
+  /// one dt accepts a larger share of the increment at a smaller one: at 0.1 ms, 1e-7 m was ~10 % of
+  /// sloshing_baffle's increment, and its interface energy account grew by 1.39e-3 J/m per s, against
+  /// 5.2e-6 at ~0.8 ms (cases/sloshing_baffle README, "Session 26"). In m/s the floor keeps its
+  /// share at every dt, as "1e-4 dp" keeps it at every dp.
+  double absolute_rate_tolerance = 0;
   int max_subiterations = 50;
   /// Relaxation of the first iteration (Aitken, and IQN-ILS before it has columns); Kuttler & Wall:
   /// 0.5 or less for strong added mass.
@@ -51,6 +58,14 @@ struct SubiterationOptions {
   /// Newmark end-of-step velocity, which differs from it by (v_{n+1} - v_n) / 2 (trapezoidal rule),
   /// a difference that alternates in sign from step to step.
   enum class TrialVelocity { mean, newmark } trial_velocity = TrialVelocity::mean;
+
+  /// The step's convergence test: relative = |r| / |d - d_n|, rms = |r| / sqrt(nodes) [m], dt [s].
+  bool converged(double relative, double rms, double dt) const {
+    return relative <= tolerance || (absolute_tolerance > 0 && rms <= absolute_tolerance) ||
+           (absolute_rate_tolerance > 0 && rms <= absolute_rate_tolerance * dt);
+  }
+  /// The test as the log says it: "|r|/|d - d_n| <= 1e-4 or RMS |r| per node <= 1e-08 m".
+  std::string describe_convergence() const;
 };
 
 class InterfaceAccelerator {

@@ -20,6 +20,9 @@ void read_subiteration(Section& c, const coupling::CouplingOptions& o, double dp
   // dp"): in dp it keeps its share of the resolution at every level of a convergence study, where
   // a fixed floor grows looser against the shrinking steps (antoci_gate README "The absolute floor").
   out.absolute_tolerance = c.length_or_dp("subiteration_absolute_tolerance", dp, 0.0, Range::non_negative());
+  // The same floor as a residual velocity, RMS |r| <= v dt: it keeps its share of the step's
+  // increment at every dt (a dt study, or tiers with different steps; SubiterationOptions).
+  out.absolute_rate_tolerance = c.quantity("subiteration_rate_tolerance", "m/s", 0.0, Range::non_negative());
   out.max_subiterations = static_cast<int>(c.integer("max_subiterations", 50, Range::closed(1, 1000)));
   // 0.5: Kuttler & Wall 2008's choice for strong added mass (the first step's update).
   out.omega0 = c.quantity("relaxation_omega0", "1", 0.5, Range::open(0.0, 1.0 + 1e-12));

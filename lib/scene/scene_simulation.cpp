@@ -29,8 +29,7 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
          << ", omega0 = " << o.omega0;
       break;
   }
-  os << ", |r|/|d - d_n| <= " << o.tolerance;
-  if (o.absolute_tolerance > 0) os << " or RMS |r| per node <= " << o.absolute_tolerance << " m";
+  os << ", " << o.describe_convergence();
   os << ", at most " << o.max_subiterations << " sub-iterations";
   if (o.accept_residual > 0) os << ", then accepted if |r|/|d - d_n| <= " << o.accept_residual;
   if (o.step_halvings > 0) os << ", a failed step retried as halves up to " << o.step_halvings << " times";
@@ -262,7 +261,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     const double residual = (d - trial).norm() / std::max(increment, std::numeric_limits<double>::min());
     history.push_back(residual);
     const double rms = (d - trial).norm() / std::sqrt(static_cast<double>(s.num_nodes()));
-    if (residual <= o.tolerance || (o.absolute_tolerance > 0 && rms <= o.absolute_tolerance)) return take(k, residual);
+    if (o.converged(residual, rms, dt)) return take(k, residual);
     if (k < o.max_subiterations) {
       auto scope = timer_.scope(stage_subiteration_);
       last_output = d;  // the next sub-iteration's Newton starts here
@@ -275,8 +274,7 @@ void SceneSimulation<dim>::subiterated_step(double dt) {
     std::ostringstream os;
     os << "coupling '" << c.name << "' (" << coupling::to_string(o.scheme) << "): step " << fluid_n.step + 1
        << " (t = " << fluid_n.time << " s -> " << fluid_n.time + dt << " s) did not converge in " << k
-       << " sub-iterations to |r|/|d - d_n| <= " << o.tolerance;
-    if (o.absolute_tolerance > 0) os << " or RMS |r| per node <= " << o.absolute_tolerance << " m";
+       << " sub-iterations to " << o.describe_convergence();
     if (o.accept_residual > 0) os << (accepted ? "; accepted within" : " (nor to") << " the accept_residual " << o.accept_residual << (accepted ? "" : ")");
     os << "; |r|/|d - d_n| per sub-iteration:";
     for (double h : history) os << " " << h;

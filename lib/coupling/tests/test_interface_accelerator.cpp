@@ -132,3 +132,26 @@ TEST(interfaceAccelerator, SchemeNames) {
   EXPECT_THROW(parse_coupling_scheme("Aitken"), std::invalid_argument);
   EXPECT_THROW(make_accelerator({}), std::invalid_argument);
 }
+
+// The step's convergence test (SubiterationOptions::converged): the relative test, the floor in
+// metres, and the floor as a residual velocity, which scales with the step.
+TEST(interfaceAccelerator, ConvergenceFloorsInMetresAndInMetresPerSecond) {
+  SubiterationOptions o;
+  o.tolerance = 1e-4;
+  EXPECT_TRUE(o.converged(1e-4, 1.0, 1e-3));    // the relative test alone
+  EXPECT_FALSE(o.converged(2e-4, 1e-12, 1e-3)); // no floor set: a tiny residual is not enough
+  o.absolute_tolerance = 1e-7;
+  EXPECT_TRUE(o.converged(0.5, 1e-7, 1e-4));    // the floor in metres, whatever the step
+  EXPECT_TRUE(o.converged(0.5, 1e-7, 1e-3));
+  EXPECT_FALSE(o.converged(0.5, 1.1e-7, 1e-3));
+  o.absolute_tolerance = 0;
+  o.absolute_rate_tolerance = 1e-4;             // 1e-4 m/s: 1e-7 m at 1 ms, 1e-8 m at 0.1 ms
+  EXPECT_TRUE(o.converged(0.5, 0.99e-7, 1e-3));
+  EXPECT_FALSE(o.converged(0.5, 1.01e-7, 1e-3));
+  EXPECT_FALSE(o.converged(0.5, 0.99e-7, 1e-4)); // the same residual at a 10x smaller step is not
+  EXPECT_TRUE(o.converged(0.5, 0.99e-8, 1e-4));
+  EXPECT_EQ(o.describe_convergence(), "|r|/|d - d_n| <= 0.0001 or RMS |r| per node <= 0.0001 m/s * dt");
+  o.absolute_tolerance = 1e-8;
+  EXPECT_EQ(o.describe_convergence(),
+            "|r|/|d - d_n| <= 0.0001 or RMS |r| per node <= 1e-08 m or RMS |r| per node <= 0.0001 m/s * dt");
+}

@@ -74,6 +74,23 @@ TEST(sceneSubiteration, NonConvergedStepStopsTheRunWithItsHistory) {
   EXPECT_NE(r.failure.find("per sub-iteration: "), std::string::npos) << r.failure;
 }
 
+TEST(sceneSubiteration, TheRateFloorIsReadAndScalesWithTheStep) {
+  // The set-up of NonConvergedStepStopsTheRunWithItsHistory (2 sub-iterations, an unreachable
+  // relative test). A floor of 1 m/s (0.5 mm at the 0.5 ms step, far above any residual here)
+  // takes every step; 1e-12 m/s (5e-16 m) takes none; the value's unit is checked.
+  const std::vector<std::string> capped = {"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12"};
+  auto with = [&](const std::string& more) { auto v = capped; v.push_back(more); return v; };
+  const auto loose = run(with("coupling.gate.subiteration_rate_tolerance=\"1 m/s\""), "rate_loose");
+  ASSERT_FALSE(loose.failed) << loose.failure;
+  EXPECT_EQ(loose.probes.at("free_end_x").y.size(), 5u);  // to the end
+  for (double k : loose.probes.at("iterations").y) EXPECT_LE(k, 2.0);
+  const auto tight = run(with("coupling.gate.subiteration_rate_tolerance=\"1e-12 m/s\""), "rate_tight");
+  ASSERT_TRUE(tight.failed);
+  EXPECT_NE(tight.failure.find("or RMS |r| per node <= 1e-12 m/s * dt"), std::string::npos) << tight.failure;
+  EXPECT_THROW(run(with("coupling.gate.subiteration_rate_tolerance=\"1 mm\""), "rate_unit"), InputError);
+  EXPECT_THROW(run(with("coupling.gate.subiteration_rate_tolerance=\"-1 m/s\""), "rate_sign"), InputError);
+}
+
 TEST(sceneSubiteration, AcceptResidualTakesANonConvergedStepAndCountsIt) {
   const std::vector<std::string> capped = {"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12",
                                            "probes.unconverged.kind=\"coupling_unconverged_steps\"",
