@@ -1,8 +1,7 @@
 #include "coupling/interface_accelerator.hpp"
 
-#include <sstream>
-
 #include <Eigen/QR>
+#include <sstream>
 #include <stdexcept>
 
 namespace mpsfem::coupling {

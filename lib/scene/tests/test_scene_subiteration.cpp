@@ -74,10 +74,11 @@ TEST(sceneSubiteration, NonConvergedStepStopsTheRunWithItsHistory) {
   EXPECT_NE(r.failure.find("per sub-iteration: "), std::string::npos) << r.failure;
 }
 
-TEST(sceneSubiteration, TheRateFloorIsReadAndScalesWithTheStep) {
+TEST(sceneSubiteration, TheRateFloorIsReadFromTheCaseFile) {
   // The set-up of NonConvergedStepStopsTheRunWithItsHistory (2 sub-iterations, an unreachable
   // relative test). A floor of 1 m/s (0.5 mm at the 0.5 ms step, far above any residual here)
-  // takes every step; 1e-12 m/s (5e-16 m) takes none; the value's unit is checked.
+  // takes every step; 1e-12 m/s (5e-16 m) takes none; the value's unit is checked. How it scales
+  // with dt: interfaceAccelerator.ConvergenceFloorsInMetresAndInMetresPerSecond.
   const std::vector<std::string> capped = {"coupling.gate.max_subiterations=2", "coupling.gate.subiteration_tolerance=1e-12"};
   auto with = [&](const std::string& more) { auto v = capped; v.push_back(more); return v; };
   const auto loose = run(with("coupling.gate.subiteration_rate_tolerance=\"1 m/s\""), "rate_loose");
