@@ -106,4 +106,34 @@ PY
 refused "another code revision" "any-revision" -- run --max-steps "$twice" --restart "$out/refuse"
 run --max-steps "$twice" --restart "$out/refuse" --any-revision > "$out/any.log" 2>&1 || { tail -3 "$out/any.log"; fail "--any-revision"; }
 same "$out/refuse" "restarted with --any-revision"
-echo "ok: $case: 3 restarts identical to the uninterrupted run, 5 refusals, a [validation] change accepted"
+
+# A checkpoint of an older revision that did not have one of today's keys (its line is missing):
+# refused without --any-revision; continued with it, the new line said; a changed value is refused
+# even with --any-revision.
+rm -rf "$out/refuse"
+run --max-steps "$n" --out "$out/refuse" > /dev/null 2>&1 || fail "set-up of the older-revision checkpoint"
+older() {  # older MODE: the checkpoint as another revision wrote it, without (drop) or with a changed (change) line
+  "$python" - "$out/refuse/checkpoint.h5" "$1" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    f.attrs["revision"] = "0000000-older"
+    p = f.attrs["parameters_toml"]
+    p = p.decode() if isinstance(p, bytes) else p
+    lines = p.splitlines(keepends=True)
+    k = next(i for i, l in enumerate(lines) if l.startswith("fluid.collision_pairs = "))
+    if sys.argv[2] == "drop": del lines[k]
+    else: lines[k] = "fluid.collision_pairs = 'walls'\n"
+    f.attrs["parameters_toml"] = "".join(lines)
+PY
+}
+cp "$out/refuse/checkpoint.h5" "$out/refuse.fresh.h5"
+older change
+refused "a changed value, even with --any-revision" "parameters_toml" -- run --max-steps "$twice" --restart "$out/refuse" --any-revision
+cp "$out/refuse.fresh.h5" "$out/refuse/checkpoint.h5"
+older drop
+refused "a key the older revision lacked, without --any-revision" "parameters_toml" -- run --max-steps "$twice" --restart "$out/refuse"
+run --max-steps "$twice" --restart "$out/refuse" --any-revision > "$out/older.log" 2>&1 || { tail -3 "$out/older.log"; fail "--any-revision over a key the older revision lacked"; }
+grep -q "which did not have 1 of this revision's parameters" "$out/older.log" || { cat "$out/older.log"; fail "the new key is not said"; }
+grep -q "^  fluid.collision_pairs = 'all'" "$out/older.log" || fail "the new key's line is not shown"
+same "$out/refuse" "restarted over a key the older revision lacked"
+echo "ok: $case: 3 restarts identical to the uninterrupted run, 7 refusals, a [validation] change and a new key accepted"

@@ -1,10 +1,13 @@
 #include "scene/scene_simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -57,7 +60,22 @@ void check_identity(const io::CheckpointReader& ck, const RunOptions& o) {
   if (const auto t = ck.attribute("tier"); t != o.tier)
     throw InputError(f, "tier", "written at tier '" + t + "', this run is tier '" + o.tier + "'");
   const auto then = physics_lines(ck.attribute("parameters_toml")), now = physics_lines(o.parameters_toml);
-  if (then != now) {
+  const bool other_revision = ck.attribute("revision") != code_revision();
+  // A key that the checkpoint's revision did not know: every line of the checkpoint is still here,
+  // and some are new. Taken with --any-revision, and said: a new key's default keeps the code's
+  // earlier behaviour (how keys are added here), and mixing two revisions is what the user asked.
+  std::vector<std::string> added;
+  if (then != now && o.any_revision && other_revision) {
+    const std::set<std::string> had(then.begin(), then.end()), has(now.begin(), now.end());
+    if (std::includes(has.begin(), has.end(), had.begin(), had.end()))
+      std::set_difference(has.begin(), has.end(), had.begin(), had.end(), std::back_inserter(added));
+  }
+  if (!added.empty()) {
+    std::cerr << "warning: " << f << ": written by revision " << ck.attribute("revision") << ", which did not have "
+              << added.size() << " of this revision's parameters; the run continues with them as resolved now:";
+    for (const auto& line : added) std::cerr << "\n  " << line;
+    std::cerr << "\n";
+  } else if (then != now) {
     std::ostringstream os;
     os << "written with other resolved parameters than the case gives now (same case file, --tier and --set?):";
     int shown = 0;
