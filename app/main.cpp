@@ -184,7 +184,9 @@ int main(int argc, char** argv) {
     sub->add_option("--restart", restart_validate,
                     "continue the interrupted validate whose output folder is DIR: interrupted runs continue from "
                     "their checkpoints, finished ones are taken as they are (their parameters checked)");
-    sub->add_flag("--any-revision", any_revision, "with --restart: continue checkpoints written by another code revision");
+    sub->add_flag("--any-revision", any_revision,
+                  "with --restart or --from: take checkpoints and run folders written by another code revision (the "
+                  "parameters it did not have yet are printed and taken as resolved now)");
     sub->add_option("--checkpoint-every", checkpoint_every, "wall-clock time between checkpoints (see run)");
   }
 

@@ -92,7 +92,7 @@ void check_probe_names(const Plan& plan, const Run& base, const fs::path& case_f
   for (const auto& f : plan.figures) check("validation.figures." + f.name + ".probe", f.probe);
 }
 
-void load(Run& r, const fs::path& folder);
+void load(Run& r, const fs::path& folder, bool any_revision);
 
 // What a run folder holds for --restart (and, without it, whether it is safe to run into).
 enum class FolderState { fresh, unfinished, finished };
@@ -133,7 +133,7 @@ void check_run_folders(const ValidateOptions& o, const std::vector<std::pair<Run
       scene::check_checkpoint(dir / "checkpoint.h5", run_options(*r, o, dir));
     }
     if (o.restart && s == FolderState::finished) {
-      load(*r, dir);  // parameters checked now, not after hours
+      load(*r, dir, o.any_revision);  // parameters checked now, not after hours
       const std::string& rev = r->result.revision;
       if (rev != scene::code_revision() && !o.any_revision)
         throw InputError((dir / "run.toml").string(), "revision",
@@ -259,7 +259,7 @@ void run_as_processes(const std::vector<ProcessRun>& runs, const ValidateOptions
     throw std::runtime_error("--jobs: the process of run " + list + " ended without finishing its run (its message is above)");
   }
   for (const auto& r : runs) {
-    load(*r.run, o.out_dir / r.folder);
+    load(*r.run, o.out_dir / r.folder, o.any_revision);
     if (r.run->failed) std::cerr << "run '" << r.run->name << "' stopped: " << r.run->failure << "\n";
   }
 }
@@ -298,7 +298,7 @@ std::string fmt(double v) {
 
 // --from: the run's probes and summary from `folder` instead of running it. The folder's
 // parameters must be the run's as resolved now (outside [validation]), else InputError.
-void load(Run& r, const fs::path& folder) {
+void load(Run& r, const fs::path& folder, bool any_revision) {
   r.result.out_dir = folder.string();
   if (!fs::exists(folder / "probes.csv")) {
     r.unavailable = (fs::is_directory(folder) ? "no probes.csv in run folder " : "run folder not found: ") + folder.string();
@@ -315,7 +315,21 @@ void load(Run& r, const fs::path& folder) {
     throw InputError(params.string(), "", std::string("not valid TOML: ") + std::string(e.description()));
   }
   const toml::table now = toml::parse(r.file->resolved_toml());
-  if (const auto keys = differing_keys(recorded, now, "validation"); !keys.empty()) {
+  auto keys = differing_keys(recorded, now, "validation");
+  // Keys that the folder's older revision did not have (absent there, every other value the same):
+  // taken with --any-revision, and said, as a checkpoint's are (scene::check_checkpoint).
+  if (!keys.empty() && any_revision && std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return !recorded.at_path(k); })) {
+    const fs::path summary = folder / "run.toml";
+    const std::string then = fs::exists(summary) ? read_run_summary(summary).revision : "";
+    if (then != scene::code_revision()) {
+      std::cerr << "warning: " << params.string() << ": written by revision " << (then.empty() ? "(not recorded)" : then)
+                << ", which did not have " << keys.size() << " of this revision's parameters; taken as resolved now:";
+      for (const auto& k : keys) std::cerr << " " << k;
+      std::cerr << "\n";
+      keys.clear();
+    }
+  }
+  if (!keys.empty()) {
     std::ostringstream os;
     os << "run folder " << folder.string() << " was run with other parameters than the case resolves to now "
        << "(same case file, --tier and --set?):";
@@ -356,7 +370,7 @@ void load(Run& r, const fs::path& folder) {
   r.failure = r.result.failure;
 }
 
-void load_all(std::vector<Run>& runs, const fs::path& dir) {
+void load_all(std::vector<Run>& runs, const fs::path& dir, bool any_revision) {
   if (!fs::is_directory(dir)) throw InputError(dir.string(), "", "--from: folder not found");
   // A single run's folder (a sweep variant, an `mpsfem run` output) is the base run.
   const bool single = fs::exists(dir / "probes.csv");
@@ -367,7 +381,7 @@ void load_all(std::vector<Run>& runs, const fs::path& dir) {
       r.summary_known = false;
       continue;
     }
-    load(r, single ? dir : dir / r.name);
+    load(r, single ? dir : dir / r.name, any_revision);
   }
 }
 
@@ -860,7 +874,7 @@ int validate(const ValidateOptions& o) {
   refs.set_runs(&runs);
   refs.check(used_references(plan, false, true));
   const bool from = !o.from_dir.empty();
-  if (from) load_all(runs, o.from_dir);
+  if (from) load_all(runs, o.from_dir, o.any_revision);
   if (o.check_only && !o.plan_json.empty()) {
     toml::array list;
     for (const auto& r : runs) {
