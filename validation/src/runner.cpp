@@ -318,7 +318,8 @@ void load(Run& r, const fs::path& folder, bool any_revision) {
   auto keys = differing_keys(recorded, now, "validation");
   // Keys that the folder's older revision did not have (absent there, every other value the same):
   // taken with --any-revision, and said, as a checkpoint's are (scene::check_checkpoint).
-  if (!keys.empty() && any_revision && std::all_of(keys.begin(), keys.end(), [&](const std::string& k) { return !recorded.at_path(k); })) {
+  const auto absent_there = [&](const std::string& k) { return !recorded.at_path(k); };
+  if (!keys.empty() && any_revision && std::all_of(keys.begin(), keys.end(), absent_there)) {
     const fs::path summary = folder / "run.toml";
     const std::string then = fs::exists(summary) ? read_run_summary(summary).revision : "";
     if (then != scene::code_revision()) {
