@@ -98,10 +98,13 @@ cp "$out/refuse/checkpoint.h5" "$out/refuse.checkpoint.h5"
 import sys, h5py
 with h5py.File(sys.argv[1], "r+") as f:
     f.attrs["revision"] = "0000000-another"
-    # a [validation] line that was not there when the run started: no physics, so no refusal
+    # [validation] lines that were not there when the run started (one of them a value over several
+    # lines) and another checkpoint interval: no physics, so no refusal
     p = f.attrs["parameters_toml"]
     p = p.decode() if isinstance(p, bytes) else p
-    f.attrs["parameters_toml"] = p + "validation.metrics.added_later.why = 'a gate added while the run was stopped'\n"
+    p = p.replace("time.checkpoint_wall_interval = ", "time.checkpoint_wall_interval = 1")
+    f.attrs["parameters_toml"] = (p + "validation.metrics.added_later.why = 'a gate added while the run was stopped'\n"
+                                  + "validation.variants.added_later.set = [\n    'fluid.density=998',\n    'time.end=1'\n]\n")
 PY
 refused "another code revision" "any-revision" -- run --max-steps "$twice" --restart "$out/refuse"
 run --max-steps "$twice" --restart "$out/refuse" --any-revision > "$out/any.log" 2>&1 || { tail -3 "$out/any.log"; fail "--any-revision"; }

@@ -43,11 +43,18 @@ std::string coupling_scheme_text(const coupling::SubiterationOptions& o) {
 // The resolved parameters as lines, without the ones that do not change the solution: the
 // checkpoint interval, and [validation] (read by the runner after the run: a gate, a figure or a
 // reference added or reworded while a long run is under checkpoints must not strand it).
+// A value written over several lines (an array) continues on indented lines and its closing "]":
+// they belong to the key above them.
 std::vector<std::string> physics_lines(const std::string& toml) {
   std::vector<std::string> out;
   std::istringstream in(toml);
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("checkpoint_wall_interval", 0) != 0 && line.rfind("validation.", 0) != 0) out.push_back(line);
+  bool skipping = false;
+  for (std::string line; std::getline(in, line);) {
+    const bool continuation = !line.empty() && (line[0] == ' ' || line[0] == '\t' || line[0] == ']');
+    if (!continuation)
+      skipping = line.rfind("time.checkpoint_wall_interval", 0) == 0 || line.rfind("validation.", 0) == 0;
+    if (!skipping) out.push_back(line);
+  }
   return out;
 }
 
