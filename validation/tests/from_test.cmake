@@ -96,4 +96,10 @@ expect("${out}" "key 'structure.plate.youngs_modulus': [^\n]* \\(absent\\) there
 validate(0 out --from "${WORK}/older" --out "${WORK}/older_taken" --any-revision)
 expect("${out}" "written by revision 0000000-older, which did not have 1 of this revision's parameters; taken as resolved now: structure.plate.youngs_modulus")
 validate(2 out --from "${WORK}/altered" --out "${WORK}/refused" --any-revision)
+# Another checkpoint interval changes no result: taken without a word.
+file(COPY "${first}/" DESTINATION "${WORK}/interval")
+file(READ "${WORK}/interval/base/parameters.toml" params)
+string(REGEX REPLACE "time.checkpoint_wall_interval = [^\n]*" "time.checkpoint_wall_interval = 7.0" params "${params}")
+file(WRITE "${WORK}/interval/base/parameters.toml" "${params}")
+validate(0 out --from "${WORK}/interval" --out "${WORK}/interval_taken")
 message(STATUS "ok: --from re-evaluates without running")
