@@ -52,7 +52,7 @@ std::vector<std::string> physics_lines(const std::string& toml) {
   for (std::string line; std::getline(in, line);) {
     const bool continuation = !line.empty() && (line[0] == ' ' || line[0] == '\t' || line[0] == ']');
     if (!continuation)
-      skipping = line.rfind("time.checkpoint_wall_interval", 0) == 0 || line.rfind("validation.", 0) == 0;
+      skipping = line.rfind(checkpoint_interval_key, 0) == 0 || line.rfind("validation.", 0) == 0;
     if (!skipping) out.push_back(line);
   }
   return out;

@@ -32,6 +32,10 @@ struct RunOptions {
   bool checkpoint_at_max_steps = true;  // a run stopped by max_steps can be continued (benchmarks: off)
 };
 
+/// The resolved parameter that changes no result, beside [validation]: a checkpoint (restart) and
+/// a run folder (validate --from) are not refused for it.
+inline constexpr const char* checkpoint_interval_key = "time.checkpoint_wall_interval";
+
 class Simulation {
 public:
   virtual ~Simulation() = default;

@@ -316,8 +316,7 @@ void load(Run& r, const fs::path& folder, bool any_revision) {
   }
   const toml::table now = toml::parse(r.file->resolved_toml());
   auto keys = differing_keys(recorded, now, "validation");
-  // the checkpoint interval changes no result (a checkpoint is not refused for it either)
-  keys.erase(std::remove(keys.begin(), keys.end(), "time.checkpoint_wall_interval"), keys.end());
+  keys.erase(std::remove(keys.begin(), keys.end(), scene::checkpoint_interval_key), keys.end());
   // Keys that the folder's older revision did not have (absent there, every other value the same):
   // taken with --any-revision, and said, as a checkpoint's are (scene::check_checkpoint).
   const auto absent_there = [&](const std::string& k) { return !recorded.at_path(k); };
