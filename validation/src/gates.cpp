@@ -111,6 +111,15 @@ void compute(const MetricSpec& m, const TimeSeries& d, const Reference& ref, con
   } else if (m.kind == "tail_growth") {
     res.value = tail_growth(d, m.tail_fraction);
     if (!std::isfinite(res.value)) res.missing = "the earlier part's mean is zero or has no sample";
+  } else if (m.kind == "cycle_drift") {
+    // the last whole cycle's mean against the one before it, signed (> 0: growing)
+    if (const auto T = reference_scalar("period")) {
+      res.cycle_means = cycle_means(d, *T);
+      const auto& e = res.cycle_means;
+      if (e.size() < 2) res.missing = "fewer than two whole forcing cycles in the window";
+      else if (e[e.size() - 2] == 0.0) res.missing = "the probe's mean over the next-to-last cycle is zero";
+      else res.value = e.back() / e[e.size() - 2] - 1.0;
+    }
   } else if (m.kind == "count_per_step") {
     if (steps > 0) res.value = res.measured = d.y.back() / static_cast<double>(steps);
     else res.missing = "the run's step count is unknown";
@@ -197,6 +206,11 @@ std::string signed_error_text(const MetricResult& m) {
   if (m.kind == "energy_created" && std::isfinite(m.measured)) {
     os << "net " << std::showpos << std::setprecision(4) << m.measured << std::noshowpos << " ("
        << (m.measured < 0 ? "removed" : "created") << ")";
+    return os.str();
+  }
+  if (m.kind == "cycle_drift" && !m.cycle_means.empty()) {
+    os << std::setprecision(4) << "per cycle:";
+    for (double e : m.cycle_means) os << ' ' << e;
     return os.str();
   }
   const auto e = signed_error(m);

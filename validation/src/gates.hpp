@@ -37,6 +37,7 @@ struct MetricResult {
   double value = std::nan("");
   double measured = std::nan("");         // the quantity the error is of (a period, an amplitude, a mean)
   double reference_value = std::nan("");  // the reference's value of it (the sign of an error is measured vs this)
+  std::vector<double> cycle_means;        // cycle_drift: the probe's mean per whole forcing cycle, oldest first
   std::optional<double> limit;
   std::optional<std::pair<double, double>> range;
   bool pass = false;
@@ -58,7 +59,8 @@ MetricResult evaluate(const MetricSpec& m, const TimeSeries* probe, const Refere
 /// (measured - reference_value) / |reference_value| of a relative error; nullopt for other kinds.
 std::optional<double> signed_error(const MetricResult& m);
 /// The signed error with its direction: "+0.003152 (late)", "-0.1 (below)"; for energy_created the
-/// window's signed net change, "net -0.0015 (removed)"; "" when none.
+/// window's signed net change, "net -0.0015 (removed)"; for cycle_drift the means per cycle,
+/// "per cycle: 0.01 0.012"; "" when none.
 std::string signed_error_text(const MetricResult& m);
 
 /// One run's quantity in a convergence study (coarse to fine).

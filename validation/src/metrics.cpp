@@ -122,6 +122,16 @@ double tail_growth(const TimeSeries& s, double fraction) {
   return mean(late) / mean(early);
 }
 
+std::vector<double> cycle_means(const TimeSeries& s, double period) {
+  std::vector<double> means;
+  if (s.size() < 2 || !(period > 0.0)) return means;
+  const double t_end = s.t.back(), slack = 1e-9 * period;  // a cycle that starts on the first sample to round-off
+  for (int k = 0; t_end - (k + 1) * period >= s.t.front() - slack; ++k)
+    means.push_back(time_mean(s, std::max(s.t.front(), t_end - (k + 1) * period), t_end - k * period));
+  std::reverse(means.begin(), means.end());
+  return means;
+}
+
 std::optional<double> first_crossing(const TimeSeries& s, double level) {
   if (s.empty()) return std::nullopt;
   if (s.y.front() > level) return s.t.front();

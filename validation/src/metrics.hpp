@@ -37,11 +37,16 @@ double tail_mean(const TimeSeries& s, double fraction);
 /// that should have settled (a force ratio, a deflection) still moves, e.g. step to step.
 double tail_std(const TimeSeries& s, double fraction);
 
-/// First time s exceeds `level` (linear interpolation); nullopt if never.
 /// Mean over the last `fraction` of the series' span over the mean over the equally long part just
 /// before it (fraction <= 0.5); NaN when that part is empty or its mean is zero.
 double tail_growth(const TimeSeries& s, double fraction);
 
+/// Time means of s over the whole cycles of length `period` that end at its last sample and start at
+/// or after its first, [t_end - (k+1) T, t_end - k T], oldest first: the energy per forcing cycle of
+/// a periodically forced response, counted back from where it is most nearly periodic.
+std::vector<double> cycle_means(const TimeSeries& s, double period);
+
+/// First time s exceeds `level` (linear interpolation); nullopt if never.
 std::optional<double> first_crossing(const TimeSeries& s, double level);
 
 /// Trapezoidal integral of s over its samples.

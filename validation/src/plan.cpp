@@ -49,6 +49,9 @@ std::string MetricSpec::definition() const {
            " of the window / its mean over the equally long part just before (1: no growth)";
   if (kind == "peak_over_reference_peak")
     return "max of '" + probe + "' over the window / max of the reference curve over the same window";
+  if (kind == "cycle_drift")
+    return "mean of '" + probe + "' over the last whole cycle of the reference's period (counted back from the "
+           "window's end) / its mean over the cycle before - 1 (> 0: growing from cycle to cycle)";
   if (kind == "energy_created")
     return "(max of '" + probe + "' over the last " + std::to_string(tail_fraction) +
            " of the window - its value where that part starts) / max of the reference curve over the window "
@@ -61,7 +64,7 @@ const std::vector<std::string>& metric_kinds() {
       "period_rel_error", "amplitude_rel_error", "rmse", "rmse_to_value", "epsilon_percent", "peak_rel_error",
       "tail_mean_rel_error", "tail_mean", "tail_std", "mean_rel_error", "max", "min", "min_time", "max_abs", "max_over_reference", "range",
       "arrival_time_error", "impulse_rel_error", "peak_time", "peak_time_rel_error", "band_fraction",
-      "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth", "energy_created"};
+      "peak_over_reference_peak", "count_per_step", "first_crossing_time", "tail_growth", "energy_created", "cycle_drift"};
   return kinds;
 }
 

@@ -523,6 +523,12 @@ std::string gate_text(const MetricResult& m) {
   return "(report)";
 }
 
+toml::array to_array(const std::vector<double>& v) {
+  toml::array a;
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
 toml::table metric_json(const MetricResult& m) {
   toml::table t;
   if (std::isfinite(m.value)) t.insert("value", m.value);
@@ -540,18 +546,13 @@ toml::table metric_json(const MetricResult& m) {
   if (const auto e = signed_error(m)) t.insert("signed_error", *e);
   // energy_created gates the largest gain; its net change is signed (< 0: energy removed)
   if (m.kind == "energy_created" && std::isfinite(m.measured)) t.insert("net_change", m.measured);
+  if (!m.cycle_means.empty()) t.insert("cycle_means", to_array(m.cycle_means));
   t.insert("reference", m.reference);
   t.insert("run", m.run);
   t.insert("definition", m.definition);
   t.insert("why", m.why);
   if (!m.missing.empty()) t.insert("missing", m.missing);
   return t;
-}
-
-toml::array to_array(const std::vector<double>& v) {
-  toml::array a;
-  for (double x : v) a.push_back(x);
-  return a;
 }
 
 void write_text(const fs::path& p, const std::string& text);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "validation/src/gates.hpp"
 
@@ -321,4 +322,40 @@ TEST(ValidationGates, EnergyCreatedIsTheLateGrowthOverTheReferencePeak) {
   const auto none = evaluate(whole, &created, curve({{0, 1, 2, 3, 4}, {0, 0, 0, 0, 0}}), {});
   EXPECT_FALSE(none.pass);
   EXPECT_NE(none.missing.find("never positive"), std::string::npos);
+}
+
+TEST(ValidationGates, CycleDriftComparesTheLastTwoWholeForcingCycles) {
+  // an energy per cycle of sin^2 (mean 1/2 over any whole period 1) times a level that steps from 1
+  // to 1.1 at t = 2: cycles counted back from t = 3 are [2, 3] (mean 0.55) and [1, 2] (0.5)
+  TimeSeries e;
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = i * 1e-3, s = std::sin(std::numbers::pi * t);
+    e.t.push_back(t), e.y.push_back((t < 2.0 ? 1.0 : 1.1) * s * s);
+  }
+  Reference period;
+  period.scalars["period"] = 1.0;
+  auto m = spec("cycle_drift", 0.05);
+  m.t_start = 0.5;  // leaves [0.5, 1] out: two whole cycles
+  const auto r = evaluate(m, &e, period, {});
+  ASSERT_EQ(r.cycle_means.size(), 2u);
+  EXPECT_NEAR(r.cycle_means[0], 0.5, 1e-6);  // the piecewise-linear sampling's error, ~(pi dt)^2 / 6
+  EXPECT_NEAR(r.cycle_means[1], 0.55, 1e-6);
+  EXPECT_NEAR(r.value, 0.1, 1e-5);  // growing by 10 %: fails a 5 % limit
+  EXPECT_FALSE(r.pass);
+  EXPECT_EQ(signed_error_text(r).rfind("per cycle: 0.5", 0), 0u);
+  m.t_start = 0.0;  // three whole cycles; the drift is still the last two's
+  const auto three = evaluate(m, &e, period, {});
+  EXPECT_EQ(three.cycle_means.size(), 3u);
+  EXPECT_NEAR(three.value, 0.1, 1e-5);
+  // a periodic energy does not drift
+  TimeSeries steady = e;
+  for (std::size_t i = 0; i < steady.size(); ++i) steady.y[i] = std::pow(std::sin(std::numbers::pi * steady.t[i]), 2);
+  const auto flat = evaluate(m, &steady, period, {});
+  EXPECT_NEAR(flat.value, 0.0, 1e-6);
+  EXPECT_TRUE(flat.pass);
+  // fewer than two whole cycles after t_start: not measured, with the reason
+  m.t_start = 1.5;
+  const auto one = evaluate(m, &e, period, {});
+  EXPECT_FALSE(one.pass);
+  EXPECT_EQ(one.missing, "fewer than two whole forcing cycles in the window");
 }
