@@ -2,7 +2,7 @@
 """Reproduce the paper: every case at one tier (default full), one report folder.
 
     /usr/bin/python3 scripts/reproduce.py [--tier full] [--cases cantilever,antoci_gate] [--out report]
-                                          [--estimate-only] [--any-revision]
+                                          [--estimate-only] [--any-revision] [--checkpoint-every "10 min"]
 
 1. Plans: `mpsfem validate CASE --tier T --check --plan-json` builds every run of every case (bad
    input stops here, before anything runs) and reports its size (particles, FE dofs) and time span.
@@ -20,7 +20,9 @@
 3. Runs each case with `mpsfem validate CASE --tier T --restart report/CASE-T`: runs that finished
    before (same resolved parameters and code revision, checked by mpsfem) are taken as they are,
    interrupted ones continue from their checkpoints (bit for bit), the others run. So an interrupted
-   reproduce continues where it stopped: run the same command again.
+   reproduce continues where it stopped: run the same command again. A run checkpoints every 30 min
+   of wall time by default (the case's time.checkpoint_wall_interval), and when interrupted by
+   SIGINT or SIGTERM; a machine that may be switched off gets a shorter interval, --checkpoint-every.
 4. Writes report/index.md: per case the gates (pass/fail), every figure the case's validate drew
    (the paper's Figs. as they exist), its metrics and tables (metrics.md, the paper's tables beside
    the resolved parameters where the case prints them), the wall time beside its estimate; for
@@ -195,6 +197,9 @@ def main():
     ap.add_argument("--calibrate-tier", default="", help="run this tier first for cases never measured here (e.g. ci)")
     ap.add_argument("--any-revision", action="store_true", help="take finished runs and checkpoints of another revision")
     ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--checkpoint-every", default="",
+                    help='wall-clock time between checkpoints of every run, e.g. "10 min" (validate --checkpoint-every; '
+                         "default: each case's time.checkpoint_wall_interval, 30 min)")
     ap.add_argument("--jobs", type=int, default=1,
                     help="each case's runs this many at a time (validate --jobs; the estimates assume one at a time)")
     a = ap.parse_args()
@@ -261,6 +266,8 @@ def run_case(a, case, tier, env, out):
         cmd.append("--no-plots")
     if a.jobs > 1:
         cmd += ["--jobs", str(a.jobs)]
+    if a.checkpoint_every:
+        cmd += ["--checkpoint-every", a.checkpoint_every]
     with open(folder + ".log", "a") as log:
         log.write(f"\n$ {' '.join(cmd)}\n")
         log.flush()

@@ -20,10 +20,14 @@ for want in "cantilever-ci/fig9_tip_deflection.png" "cantilever_front.png" "| pa
   grep -qF "$want" "$idx" || fail "index.md lacks '$want'"
 done
 [ -s "$out/cantilever_front.png" ] || fail "no accuracy-cost front figure"
-"$python" scripts/reproduce.py --tier ci --cases cantilever --mpsfem "$mpsfem" --out "$out" > "$out.second.log" 2>&1 \
+"$python" scripts/reproduce.py --tier ci --cases cantilever --mpsfem "$mpsfem" --out "$out" --checkpoint-every "10 min" \
+  > "$out.second.log" 2>&1 \
   || { tail -20 "$out.second.log"; fail "second reproduce failed"; }
 # the ci tier's 6 runs are 5: its 5 mm convergence level is the base run (validate runs it once)
 runs=$(grep -c "finished before" "$out/cantilever-ci.log")
 [ "$runs" -eq 5 ] || fail "the second reproduce ran again instead of taking the 5 finished runs ($runs taken)"
+# the checkpoint interval reaches validate (a long reproduce on a machine that may be switched off)
+tail -n +"$(grep -n '^\$ ' "$out/cantilever-ci.log" | tail -1 | cut -d: -f1)" "$out/cantilever-ci.log" | head -1 \
+  | grep -q -- '--checkpoint-every 10 min' || fail "--checkpoint-every did not reach validate"
 grep -q "5 measured run(s) of this case on this machine" "$out.second.log" || fail "the second estimate is not calibrated on the measured runs"
 echo "ok: reproduce: report with figure, metrics and front; the second invocation took the 5 finished runs"
