@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -23,7 +25,15 @@ namespace {
 ///  - btl = self: the only transport a one-process communicator needs.
 ///  - if = ^posix_ipv4,linux_ipv6: no interface discovery, which has nothing to discover with
 ///    btl = self and prints "opal_ifinit: unable to find network interfaces" without a network.
+///  - orte_tmpdir_base = a directory of the process's own (mkdtemp under $TMPDIR or /tmp), removed
+///    at exit. Open MPI 4.1 makes its session tree's top level, /tmp/ompi.<host>.<uid>, on every
+///    start and removes it when the last process leaves; two processes making it at the same
+///    instant abort the one that loses ("A call to mkdir was unable to create the desired
+///    directory ... File exists", open-mpi/ompi#8510). It failed a unit test in CI twice (sessions
+///    27 and 28), when ctest started two tests together; validate --jobs starts runs the same way.
 /// Finalised at exit.
+std::string own_session_base;  // removed at exit; empty when the user chose the directory
+
 void ensure_mpi() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -34,6 +44,14 @@ void ensure_mpi() {
       setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
       setenv("OMPI_MCA_btl", "self", 0);
       setenv("OMPI_MCA_if", "^posix_ipv4,linux_ipv6", 0);
+      if (!std::getenv("OMPI_MCA_orte_tmpdir_base")) {
+        const char* tmp = std::getenv("TMPDIR");
+        std::string dir = std::string(tmp && *tmp ? tmp : "/tmp") + "/mpsfem-ompi-XXXXXX";
+        if (mkdtemp(dir.data())) {  // else Open MPI's default (and its race)
+          own_session_base = dir;
+          setenv("OMPI_MCA_orte_tmpdir_base", dir.c_str(), 1);
+        }
+      }
     }
     int provided = 0;  // only the thread that calls hypre calls MPI; hypre itself is not threaded
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);  // errors abort (MPI default)
@@ -42,6 +60,8 @@ void ensure_mpi() {
       int done = 0;
       MPI_Finalized(&done);
       if (!done) HYPRE_Finalize(), MPI_Finalize();
+      std::error_code ignored;  // a directory left behind is only litter in /tmp
+      if (!own_session_base.empty()) std::filesystem::remove_all(own_session_base, ignored);
     });
   });
 }

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 #include "core/error.hpp"
 #include "mps/amg_solver.hpp"
@@ -115,4 +118,17 @@ TEST(mps_Amg, ReusedHierarchyWithL1SmootherIsRejected) {
   EXPECT_NO_THROW(AmgSolver{o});
   o.setup_interval = 2;  // its cached row norms would be the old matrix's (reused_hierarchy_needs)
   EXPECT_THROW(AmgSolver{o}, std::invalid_argument);
+}
+
+// Open MPI's session directories go to a directory of this process's own (open-mpi/ompi#8510: two
+// processes starting together raced on /tmp/ompi.<host>.<uid>); it exists while MPI runs.
+TEST(mps_Amg, MpiRunsInASessionDirectoryOfItsOwn) {
+  const CsrSystem a = lattice(10);
+  LinearSolver s(PpeSolver::amg);
+  std::vector<double> x(a.n, 0.0);
+  ASSERT_TRUE(s.solve(a, x, 1e-8, 200).converged);
+  const char* base = std::getenv("OMPI_MCA_orte_tmpdir_base");
+  ASSERT_NE(base, nullptr);
+  EXPECT_TRUE(std::filesystem::is_directory(base)) << base;
+  EXPECT_EQ(std::filesystem::path(base).filename().string().rfind("mpsfem-ompi-", 0), 0u) << base;
 }
